@@ -19,37 +19,29 @@ struct Entry {
   Runner run;
 };
 
+// The two-stage denoisers: their options from the values, then normal filtering and the vertex update.
+template <class O>
+Runner two_stage(O (*options)(const ParamValues&),
+                 DenoiseResult (*solve)(const MatrixXdR&, const MatrixX3iR&, const O&, const VertexUpdateOptions&,
+                                        Progress*)) {
+  return [options, solve](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
+    O o = options(v);
+    o.threads = threads;
+    return solve(V, F, o, vertex_update_options(v), p);
+  };
+}
+
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> table = {
-      {"apply_coord_high_order_normal_denoising",
-       [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
-         HighOrderOptions o = high_order_options(v);
-         o.threads = threads;
-         return denoise_high_order(V, F, o, vertex_update_options(v), p);
-       }},
-      {"apply_coord_laplacian_normal_denoising",
-       [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
-         LaplacianOptions o = laplacian_options(v);
-         o.threads = threads;
-         return denoise_laplacian(V, F, o, vertex_update_options(v), p);
-       }},
-      {"apply_coord_tv_normal_denoising",
-       [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
-         TvOptions o = tv_options(v);
-         o.threads = threads;
-         return denoise_tv(V, F, o, vertex_update_options(v), p);
-       }},
-      {"apply_coord_bilateral_normal_denoising",
-       [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
-         BilateralOptions o = bilateral_options(v);
-         o.threads = threads;
-         return denoise_bilateral(V, F, o, vertex_update_options(v), p);
-       }},
+      {"apply_coord_high_order_normal_denoising", two_stage(high_order_options, denoise_high_order)},
+      {"apply_coord_laplacian_normal_denoising", two_stage(laplacian_options, denoise_laplacian)},
+      {"apply_coord_tv_normal_denoising", two_stage(tv_options, denoise_tv)},
+      {"apply_coord_bilateral_normal_denoising", two_stage(bilateral_options, denoise_bilateral)},
       {"apply_coord_l0_denoising",
        [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
          L0DenoiseOptions o = l0_options(v);
          o.threads = threads;
-         const VertexUpdateOptions u = vertex_update_options(v);
+         const VertexUpdateOptions u = vertex_update_options(v);  // optional for l0: its own result is final
          return denoise_l0(V, F, o, v.at("folding_free_update") != 0 ? &u : nullptr, p);
        }},
   };
