@@ -48,6 +48,10 @@ def main() -> int:
     ap.add_argument("--direct", action="store_true", help="also the direct PPD baseline (l1)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--no-header", action="store_true")
+    ap.add_argument("--merge-every-round", action="store_true", help="merge equal parts after every round")
+    ap.add_argument("--merge-tolerance", type=float, default=None,
+                    help="merge of equal adjacent parts (CutPursuitOptions::merge_tolerance; 0 = off; default: "
+                         "the library's)")
     ap.add_argument("--l0-target", type=int, default=0,
                     help="instead: weighted l0 Cut Pursuit (means, merge off, 1 thread) with alpha searched "
                          "for this many points, best of 3 (graph + solve), for the Table 2 comparison")
@@ -77,6 +81,10 @@ def main() -> int:
         cmd += ["--l2-beta", repr(args.l2_beta)]
     if args.direct:
         cmd.append("--direct")
+    if args.merge_every_round:
+        cmd.append("--merge-every-round")
+    if args.merge_tolerance is not None:
+        cmd += ["--merge-tolerance", repr(args.merge_tolerance)]
     cpu = "?"
     try:
         cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))

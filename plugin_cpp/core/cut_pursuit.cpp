@@ -93,14 +93,126 @@ class Solver {
     }
   }
 
-  // Reduced problem on the current partition (warm start from c_), then J of (P).
+  // Reduced problem on the current partition (warm start from c_ and, after a split, from the
+  // duals of the previous partition: each new reduced edge keeps its parents' dual, the edges
+  // inside a split part start at 0), then J of (P).
   double reduce(int threads, Progress* progress, ReducedSolveStats* st) {
+    ReducedGraph old = std::move(rg_);
     rg_ = build_reduced_graph(X_, g_, part_of_, static_cast<int>(parts_.size()), wq_, &wr_, threads, progress);
     if (progress) progress->tick();
+    if (static_cast<long long>(from_.size()) == rg_.m && y_.rows() == old.num_edges() && old.m > 0) {
+      MatrixXdR y = MatrixXdR::Zero(rg_.num_edges(), d_);
+      for (long long e = 0; e < rg_.num_edges(); ++e) {
+        const int a = from_[rg_.src[e]], b = from_[rg_.dst[e]];
+        if (a == b) continue;
+        for (long long s = old.offset[a]; s < old.offset[a + 1]; ++s) {
+          const int f = old.incident[s];
+          if (old.src[f] + old.dst[f] - a != b) continue;
+          y.row(e) = a < b ? y_.row(f) : Eigen::RowVectorXd(-y_.row(f));
+          break;
+        }
+      }
+      y_ = std::move(y);
+    } else {
+      y_.resize(0, d_);
+    }
+    from_.clear();
     ReducedProblemOptions ro = opt_.reduced_options();
     ro.threads = threads;
-    *st = solve_reduced(rg_, ro, c_, progress);
+    *st = solve_reduced(rg_, ro, c_, progress, &y_);
+    ++solves_;
     return energy_of(c_);
+  }
+
+  // Re-solves the reduced problem on the current partition and reduced graph (warm start).
+  double resolve(int threads, Progress* progress, ReducedSolveStats* st) {
+    ReducedProblemOptions ro = opt_.reduced_options();
+    ro.threads = threads;
+    *st = solve_reduced(rg_, ro, c_, progress, &y_);
+    ++solves_;
+    return energy_of(c_);
+  }
+  int solves() const { return solves_; }
+
+  // Merges adjacent parts whose values differ by at most tol (max norm) into one, with the
+  // size-weighted mean as its value, and rebuilds the reduced graph. As parallel-cut-pursuit's
+  // Cp_d1::compute_merge_chains: reduced edges in order, each end compared through the value of
+  // its chain's root (the smallest part id), so a chain does not drift by tol per link.
+  // Deterministic. Returns the number of parts removed.
+  int merge_equal(double tol, int threads, Progress* progress) {
+    const int m = static_cast<int>(parts_.size());
+    std::vector<int> up(m);
+    for (int a = 0; a < m; ++a) up[a] = a;
+    auto find = [&](int x) {
+      while (up[x] != x) x = up[x] = up[up[x]];
+      return x;
+    };
+    int merged = 0;
+    for (long long e = 0; e < rg_.num_edges(); ++e) {
+      int a = find(rg_.src[e]), b = find(rg_.dst[e]);
+      if (a == b) continue;
+      double dmax = 0;
+      for (int j = 0; j < d_; ++j) dmax = std::max(dmax, std::abs(c_(a, j) - c_(b, j)));
+      if (dmax > tol) continue;
+      if (a > b) std::swap(a, b);
+      up[b] = a;
+      ++merged;
+    }
+    if (merged == 0) return 0;
+    // New ids: roots in increasing order; members in old id order, so perm_ stays grouped.
+    std::vector<int> id(m, -1);
+    int count = 0;
+    for (int a = 0; a < m; ++a)
+      if (find(a) == a) id[a] = count++;
+    std::vector<long long> start(count + 1, 0);
+    MatrixXdR c2 = MatrixXdR::Zero(count, d_);
+    for (int a = 0; a < m; ++a) {
+      const int r = id[find(a)];
+      start[r + 1] += parts_[a].size();
+      c2.row(r) += static_cast<double>(parts_[a].size()) * c_.row(a);
+    }
+    for (int r = 0; r < count; ++r) {
+      c2.row(r) /= static_cast<double>(start[r + 1]);
+      start[r + 1] += start[r];
+    }
+    std::vector<int> perm(n_);
+    std::vector<long long> fill(start.begin(), start.end() - 1);
+    for (int a = 0; a < m; ++a) {
+      const int r = id[find(a)];
+      for (long long i = parts_[a].begin; i < parts_[a].end; ++i) perm[fill[r]++] = perm_[i];
+    }
+    perm_ = std::move(perm);
+    parts_.resize(count);
+    for (int r = 0; r < count; ++r) {
+      parts_[r] = Part{start[r], start[r + 1], start[r + 1] - start[r] < 2};
+      relabel(r);
+    }
+    c_ = std::move(c2);
+    ReducedGraph old = std::move(rg_);
+    rg_ = build_reduced_graph(X_, g_, part_of_, count, wq_, &wr_, threads, progress);
+    // Duals: the k-weighted mean of the merged edges' (keeps K^* y of every part; stays in the
+    // dual ball, a convex combination).
+    if (y_.rows() == old.num_edges()) {
+      const double p = opt_.reduced_options().p;
+      auto k = [p](double w) { return p == 1 ? w : std::pow(w, 1.0 / p); };
+      MatrixXdR y = MatrixXdR::Zero(rg_.num_edges(), d_);
+      std::vector<double> ksum(rg_.num_edges(), 0.0);
+      for (long long f = 0; f < old.num_edges(); ++f) {
+        const int a = id[find(old.src[f])], b = id[find(old.dst[f])];
+        if (a == b) continue;
+        const int lo = std::min(a, b), hi = std::max(a, b);
+        long long e = rg_.offset[lo];
+        while (rg_.src[rg_.incident[e]] + rg_.dst[rg_.incident[e]] - lo != hi) ++e;
+        e = rg_.incident[e];
+        const double kf = k(old.weight[f]);
+        y.row(e) += (a < b ? kf : -kf) * y_.row(f);
+        ksum[e] += kf;
+      }
+      for (long long e = 0; e < rg_.num_edges(); ++e)
+        if (ksum[e] > 0) y.row(e) /= ksum[e];
+      y_ = std::move(y);
+    }
+    return merged;
   }
 
   double energy_of(const MatrixXdR& c) const {
@@ -177,6 +289,9 @@ class Solver {
       }
     }
     // New parts start from their parent's value (the warm start of the reduced solve).
+    from_.resize(parts_.size());
+    for (int c = 0; c < before; ++c) from_[c] = c;
+    for (size_t i = 0; i < parent.size(); ++i) from_[before + i] = parent[i];
     MatrixXdR c2(parts_.size(), d_);
     c2.topRows(before) = c_;
     for (size_t i = 0; i < parent.size(); ++i) c2.row(before + i) = c_.row(parent[i]);
@@ -198,17 +313,19 @@ class Solver {
   struct State {
     std::vector<int> perm, part_of, local;
     std::vector<Part> parts;
-    MatrixXdR c;
+    MatrixXdR c, y;
     ReducedGraph rg;
   };
-  State save() const { return State{perm_, part_of_, local_, parts_, c_, rg_}; }
+  State save() const { return State{perm_, part_of_, local_, parts_, c_, y_, rg_}; }
   void restore(State s) {
     perm_ = std::move(s.perm);
     part_of_ = std::move(s.part_of);
     local_ = std::move(s.local);
     parts_ = std::move(s.parts);
     c_ = std::move(s.c);
+    y_ = std::move(s.y);
     rg_ = std::move(s.rg);
+    from_.clear();
   }
 
   const std::vector<Part>& parts() const { return parts_; }
@@ -419,7 +536,9 @@ class Solver {
   Progress* progress_ = nullptr;  // of the running iterate(), polled inside the cuts
   double rp_ = 1, rq_ = 1;
   bool persistent_ = false;
-  MatrixXdR c_;
+  int solves_ = 0;
+  MatrixXdR c_, y_;        // part values; duals of the reduced edges of rg_ (warm starts)
+  std::vector<int> from_;  // after a split: the part each part came from (itself if not split)
   ReducedGraph rg_;
 };
 
@@ -444,6 +563,7 @@ void CutPursuitOptions::validate() const {
   require(max_iterations >= 0 && max_iterations <= 10000, "max_iterations must be in [0, 10000]");
   require(kmeans_iterations >= 1 && kmeans_iterations <= 1000, "kmeans_iterations must be in [1, 1000]");
   require(finite_ge(cut_tolerance, 0), "cut_tolerance must be a finite number >= 0");
+  require(finite_ge(merge_tolerance, 0), "merge_tolerance must be a finite number >= 0 (0: no merge)");
   require(threads >= 0 && threads <= 1024, "threads must be in [0, 1024] (0 = all cores)");
 }
 
@@ -498,8 +618,30 @@ CutPursuitResult cut_pursuit(const MatrixXdR& P, const Graph& g, const CutPursui
   st.pd_iterations.push_back(rs.iterations);
   st.pd_seconds.push_back(since(tr));
   st.cut_seconds.push_back(0);
+  st.merged.push_back(0);
   res.energy.push_back(J);
   bool converged = false;
+  const bool merge = opt.merge_tolerance > 0 && opt.partition != PartitionRegularizer::L0 && !mean_reduced(opt);
+  // Parts with equal values are one part of the solution: merge them, keep it if J does not rise
+  // (the values are the size-weighted means; failing that, after a warm re-solve). Returns the
+  // parts removed and updates J; adds the re-solve's iterations to *pd_its.
+  auto merge_step = [&](int* pd_its) {
+    Solver::State split_state = s.save();
+    int merged = s.merge_equal(opt.merge_tolerance, threads, progress);
+    if (merged == 0) return 0;
+    double Jm = s.energy_of(s.values());
+    if (!(Jm <= J)) {
+      Jm = s.resolve(threads, progress, &rs);
+      *pd_its += rs.iterations;
+    }
+    if (Jm <= J) {
+      J = Jm;
+      return merged;
+    }
+    s.restore(std::move(split_state));
+    ++st.merge_rejected;
+    return 0;
+  };
   for (int it = 0; it < opt.max_iterations; ++it) {
     if (progress)
       progress->report(static_cast<int>(99.0 * s.saturated_points() / n), "cut pursuit, iteration " + std::to_string(it + 1));
@@ -526,13 +668,27 @@ CutPursuitResult cut_pursuit(const MatrixXdR& P, const Graph& g, const CutPursui
       break;
     }
     J = Jn;
+    int pd_its = rs.iterations;
+    const int merged = merge && opt.merge_every_round ? merge_step(&pd_its) : 0;
     res.energy.push_back(J);
     st.parts.push_back(static_cast<int>(s.parts().size()));
-    st.pd_iterations.push_back(rs.iterations);
+    st.pd_iterations.push_back(pd_its);
     st.pd_seconds.push_back(since(tr));
     st.cut_seconds.push_back(tcut);
+    st.merged.push_back(merged);
+  }
+  if (merge && !opt.merge_every_round) {
+    int pd_its = 0;
+    const int merged = merge_step(&pd_its);
+    if (merged > 0) {
+      res.energy.back() = J;
+      st.parts.back() = static_cast<int>(s.parts().size());
+      st.pd_iterations.back() += pd_its;
+      st.merged.back() += merged;
+    }
   }
   res.converged = converged;
+  st.reduced_solves = s.solves();
   // Output: parts numbered by their smallest input index, values back in the input's units.
   const auto& parts = s.parts();
   const auto& perm = s.perm();

@@ -60,6 +60,18 @@ struct CutPursuitOptions {
   /// -cut_tolerance * sum_{u in A} |<grad J_S(u), direction>| (guards against splitting on the
   /// reduced solver's round-off). Not used for L0 with the mean, which has an exact test.
   double cut_tolerance = 1e-4;
+  /// Once the rounds have converged (or after every reduced solve, merge_every_round), adjacent
+  /// parts whose values differ by at most this (max norm, normalised units: mean edge lengths)
+  /// become one part, as in Raguet and Landrieu's cut pursuit (parallel-cut-pursuit,
+  /// Cp_d1::is_almost_equal and Cp::merge). The merge is kept only if J does not rise (after a
+  /// warm re-solve on the merged partition if needed). 1e-3 is about 100x the differences the
+  /// reduced solver leaves at pd_tolerance 1e-5 (docs/benchmarks_cut_pursuit.md). 0 turns it
+  /// off; not used for L0 (part_merge.h merges l0 solutions) nor for the Mean reduced problem.
+  double merge_tolerance = 1e-3;
+  /// Merge after every reduced solve, so that later rounds work on the merged partition. Off by
+  /// default: on the bunny and dragon the merged parts are split again in the next round and
+  /// the run takes more rounds and time (docs/benchmarks_cut_pursuit.md).
+  bool merge_every_round = false;
   int threads = 0;           ///< OpenMP threads, 0 = all; the result does not depend on it
   void validate() const;
   /// The reduced-problem options these imply (exponents, beta = 0 for Mean, solver settings).
@@ -72,6 +84,9 @@ struct CutPursuitStats {
   std::vector<int> pd_iterations;    ///< PD / PPD iterations of each reduced solve
   std::vector<double> pd_seconds;    ///< seconds of each reduced solve
   std::vector<double> cut_seconds;   ///< seconds of each partition step
+  std::vector<int> merged;           ///< parts removed by the merge of equal parts, per iteration
+  int reduced_solves = 0;            ///< reduced solves in all (some rounds re-solve after a merge)
+  int merge_rejected = 0;            ///< merges undone because J would have risen
   bool stalled = false;  ///< a round raised J by more than round-off (possible when alpha R != beta Q); it was undone and the run stopped
   double energy_debiased = 0;        ///< J of the returned points if debias was asked
 };

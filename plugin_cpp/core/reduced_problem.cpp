@@ -172,7 +172,7 @@ double reduced_energy(const ReducedGraph& rg, const MatrixXdR& c, double p, doub
 }
 
 ReducedSolveStats solve_reduced(const ReducedGraph& rg, const ReducedProblemOptions& opt, MatrixXdR& c,
-                                Progress* progress) {
+                                Progress* progress, MatrixXdR* dual) {
   opt.validate();
   auto t0 = Clock::now();
   const int m = rg.m, d = rg.d;
@@ -192,6 +192,7 @@ ReducedSolveStats solve_reduced(const ReducedGraph& rg, const ReducedProblemOpti
     st.converged = true;
     st.energy = energy(c);
     st.seconds = since(t0);
+    if (dual) *dual = MatrixXdR::Zero(M, d);
     return st;
   }
   // K: (K c)_e = k_e (c_dst - c_src) with k_e = r_e^(1/p); then Q(c) = sum_e F_e((K c)_e) with
@@ -240,7 +241,8 @@ ReducedSolveStats solve_reduced(const ReducedGraph& rg, const ReducedProblemOpti
                      : 1.0 / (ka * (std::pow(rg.size[rg.src[e]], -0.5 * a) + std::pow(rg.size[rg.dst[e]], -0.5 * a)));
     }
   }
-  MatrixXdR y = MatrixXdR::Zero(M, d), cbar = c, best = c;
+  MatrixXdR y = dual && dual->rows() == M && dual->cols() == d ? *dual : MatrixXdR::Zero(M, d);
+  MatrixXdR cbar = c, best = c;
   double e_prev = energy(c), e_best = e_prev;
   const double qs = conjugate_exponent(q);
   for (int it = 1; it <= opt.max_iterations; ++it) {
@@ -297,6 +299,7 @@ ReducedSolveStats solve_reduced(const ReducedGraph& rg, const ReducedProblemOpti
       progress->tick();  // an iteration on a large reduced graph can take a while
   }
   c = best;
+  if (dual) *dual = std::move(y);
   st.energy = e_best;
   st.seconds = since(t0);
   return st;

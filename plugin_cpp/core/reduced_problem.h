@@ -86,7 +86,10 @@ double reduced_energy(const ReducedGraph& rg, const MatrixXdR& c, double p, doub
 /// Solves the reduced problem with rg.weight as r_AB. `c` (m by d) is the start and gets the
 /// solution: the iterate with the lowest energy seen (so the result is never worse than the
 /// start). Progress is reported every few hundred iterations from the calling thread.
+/// `dual` (optional, in/out): the PD / PPD dual variable, one row per reduced edge in the
+/// orientation c_dst - c_src (per unit of k_e = r_e^(1/p)); used as the start if it has rg's
+/// shape (a warm start, e.g. from the previous partition), and set to the last iterate's.
 ReducedSolveStats solve_reduced(const ReducedGraph& rg, const ReducedProblemOptions& opt, MatrixXdR& c,
-                                Progress* progress = nullptr);
+                                Progress* progress = nullptr, MatrixXdR* dual = nullptr);
 
 }  // namespace mf

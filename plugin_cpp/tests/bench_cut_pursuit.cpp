@@ -61,8 +61,8 @@ static double since(std::chrono::steady_clock::time_point t0) {
 // The Markdown mode: one row per (variant, solver), then the direct baseline and the ratios.
 static int markdown(const MatrixXdR& P, int argc, char** argv) {
   std::string name = "cloud", variants = "l2,l1,tv", solvers = "pd,ppd";
-  double alpha = 1, l0_alpha = -1, l2_beta = -1;
-  bool direct = false;
+  double alpha = 1, l0_alpha = -1, l2_beta = -1, merge_tolerance = CutPursuitOptions{}.merge_tolerance;
+  bool direct = false, merge_every_round = false;
   int threads = 1;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -79,6 +79,8 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
     else if (a == "--solvers") solvers = next();
     else if (a == "--direct") direct = true;
     else if (a == "--threads") threads = std::atoi(next());
+    else if (a == "--merge-tolerance") merge_tolerance = std::atof(next());
+    else if (a == "--merge-every-round") merge_every_round = true;
     else throw std::invalid_argument("unknown option " + a);
   }
   if (l0_alpha < 0) l0_alpha = 3 * alpha;
@@ -104,6 +106,8 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
       if (!has(solvers, pd ? "pd" : "ppd")) continue;
       CutPursuitOptions o;
       o.partition = v.R, o.reduced = v.Q, o.solver = s, o.threads = threads;
+      o.merge_tolerance = merge_tolerance;
+      o.merge_every_round = merge_every_round;
       o.alpha = v.R == PartitionRegularizer::L0 ? l0_alpha : alpha;
       o.beta = v.R == PartitionRegularizer::L0 ? l2_beta : alpha;
       CutPursuitStats st;
@@ -114,8 +118,11 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
       const double secs = std::accumulate(st.pd_seconds.begin(), st.pd_seconds.end(), 0.0);
       std::printf("| %s | %s | %s | %g | %g | %lld | %d | %zu | %lld | %d | %.2f | %.2f | %.8g | %s |\n", name.c_str(),
                   v.label, pd ? "PD" : "PPD", o.alpha, o.beta, (long long)r.points.rows(), r.iterations,
-                  st.pd_iterations.size(), its, capped, secs, r.seconds_solve, r.energy.back(),
+                  st.reduced_solves, its, capped, secs, r.seconds_solve, r.energy.back(),
                   st.stalled ? "stalled" : r.converged ? "converged" : "max rounds");
+      std::printf("<!-- %s %s: cuts %.2f s, parts merged %d (merge tolerance %g, %d merges undone) -->\n", v.key,
+                  pd ? "PD" : "PPD", std::accumulate(st.cut_seconds.begin(), st.cut_seconds.end(), 0.0),
+                  std::accumulate(st.merged.begin(), st.merged.end(), 0), o.merge_tolerance, st.merge_rejected);
       std::fflush(stdout);
       if (v.R == PartitionRegularizer::L1 && !pd)
         cp_ppd_l1 = r.seconds_solve, cp_ppd_l1_J = r.energy.back(), cp_ppd_l1_points = r.points.rows();

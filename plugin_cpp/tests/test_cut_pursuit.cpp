@@ -206,3 +206,46 @@ TEST(CutPursuit, CancelStopsCleanly) {
   EXPECT_THROW(mf::cut_pursuit(P, g, variant(PartitionRegularizer::L1, ReducedRegularizer::L1, 0.3, 0.3), &progress),
                mf::Cancelled);
 }
+
+TEST(CutPursuit, MergeOfEqualPartsLowersThePartCountNotJ) {
+  // The final merge of adjacent parts with equal values (merge_tolerance): fewer parts, J not
+  // higher than the same run without it; every-round merging keeps J non-increasing; both
+  // deterministic for 1 and 2 threads.
+  const MatrixXdR P = cloud(1500, 5);
+  const mf::Graph g = mf::knn_graph(P, {});
+  for (auto R : {PartitionRegularizer::L1, PartitionRegularizer::TV}) {
+    const ReducedRegularizer Q = R == PartitionRegularizer::L1 ? ReducedRegularizer::L1 : ReducedRegularizer::TV;
+    CutPursuitOptions o = variant(R, Q, 0.5, 0.5);
+    o.merge_tolerance = 0;
+    auto plain = mf::cut_pursuit(P, g, o);
+    o.merge_tolerance = CutPursuitOptions{}.merge_tolerance;
+    mf::CutPursuitStats st;
+    auto merged = mf::cut_pursuit(P, g, o, nullptr, &st);
+    int removed = 0;
+    for (int k : st.merged) removed += k;
+    std::printf("R %d: %d parts, J %.10g without the merge; %d parts (%d merged), J %.10g with it\n", int(R),
+                int(plain.points.rows()), plain.energy.back(), int(merged.points.rows()), removed, merged.energy.back());
+    EXPECT_GT(removed, 0);
+    EXPECT_EQ(merged.points.rows(), plain.points.rows() - removed);
+    EXPECT_LE(merged.energy.back(), plain.energy.back());
+    MatrixXdR f(P.rows(), 3);
+    for (int u = 0; u < P.rows(); ++u) f.row(u) = merged.points.row(merged.labels[u]);
+    EXPECT_NEAR(merged.energy.back(), mf::cut_pursuit_energy(P, f, g, o, merged.scale), 1e-8 * merged.energy.back());
+    o.merge_every_round = true;
+    mf::CutPursuitStats se;
+    auto every = mf::cut_pursuit(P, g, o, nullptr, &se);
+    for (size_t i = 1; i < every.energy.size(); ++i) EXPECT_LE(every.energy[i], every.energy[i - 1]);
+    EXPECT_LT(every.points.rows(), plain.points.rows());
+    EXPECT_NEAR(every.energy.back(), plain.energy.back(), 1e-3 * plain.energy.back());
+    for (bool each : {false, true}) {
+      o.merge_every_round = each;
+      o.threads = 1;
+      auto a = mf::cut_pursuit(P, g, o);
+      o.threads = 2;
+      auto b = mf::cut_pursuit(P, g, o);
+      EXPECT_EQ(a.labels, b.labels);
+      EXPECT_EQ(a.energy, b.energy);
+      EXPECT_TRUE(a.points == b.points);
+    }
+  }
+}
