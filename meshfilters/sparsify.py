@@ -32,6 +32,8 @@ class SparsifyResult:
                 its ratio to alpha)
     solves      Cut Pursuit runs (more than one when searching alpha for target_points)
     target_reached  False when no alpha gave target_points within 1 %
+    adjusted_from   > 0 when the count jumped across target_points as alpha varied and the
+                    result with this many points was merged down to it (l1, TV, l2 variants)
     seconds_graph, seconds_solve  wall-clock times of the kNN graph and of Cut Pursuit
     """
 
@@ -49,6 +51,7 @@ class SparsifyResult:
     target_reached: bool
     seconds_graph: float
     seconds_solve: float
+    adjusted_from: int = 0
 
 
 def as_points(points) -> np.ndarray:
@@ -74,7 +77,7 @@ def _result(r) -> SparsifyResult:
                           target_reached=bool(r["target_reached"]),
                           iterations=int(r["iterations"]), converged=bool(r["converged"]),
                           scale=float(r["scale"]), seconds_graph=float(r["seconds_graph"]),
-                          seconds_solve=float(r["seconds_solve"]))
+                          seconds_solve=float(r["seconds_solve"]), adjusted_from=int(r.get("adjusted_from", 0)))
 
 
 def as_faces(faces, num_points: int) -> np.ndarray:

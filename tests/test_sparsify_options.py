@@ -66,8 +66,15 @@ def test_target_points_for_descent_variants(regularization, reduced):
     assert r.solves > 1 and r.alpha > 0 and r.beta == r.alpha  # beta / alpha as given (1)
     again = mf.sparsify(P, regularization=regularization, reduced=reduced, alpha=r.alpha, beta=r.beta, **ONE)
     assert again.solves == 1
-    np.testing.assert_array_equal(again.labels, r.labels)
-    np.testing.assert_array_equal(again.points, r.points)
+    if r.adjusted_from == 0:
+        np.testing.assert_array_equal(again.labels, r.labels)
+        np.testing.assert_array_equal(again.points, r.points)
+    else:
+        # The count jumped across the target: the run at the alpha found, merged down to it.
+        assert len(again.points) == r.adjusted_from > len(r.points)
+        coarse = {}
+        for fine, c in zip(again.labels, r.labels):
+            assert coarse.setdefault(fine, c) == c  # every part of the run lies in one output part
 
 
 def test_target_points_keep_the_beta_ratio_and_report_honestly():

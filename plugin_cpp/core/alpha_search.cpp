@@ -20,7 +20,8 @@ AlphaSearchOptions alpha_search_options(const CutPursuitL0Options& opt, const Gr
 }
 
 CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchOptions& opt,
-                                        const SolveAtAlpha& solve_at, Progress* progress) {
+                                        const SolveAtAlpha& solve_at, Progress* progress,
+                                        const AdjustToCount& adjust) {
   const long long N = opt.target;
   require(N >= 1, "target_points must be at least 1");
   require(N <= num_points, "target_points (" + std::to_string(N) + ") is above the number of input points (" +
@@ -50,7 +51,16 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
   };
   auto count = [](const CutPursuitResult& r) { return static_cast<long long>(r.points.rows()); };
   auto best = solve(opt.alpha0 > 0 ? opt.alpha0 : 1.0);
-  auto better = [&](const CutPursuitResult& r) { return std::llabs(count(r) - N) < std::llabs(count(best) - N); };
+  // The result with the fewest points above the target (for `adjust`).
+  CutPursuitResult above;
+  auto keep_above = [&](const CutPursuitResult& r) {
+    if (count(r) > N && (above.points.rows() == 0 || count(r) < count(above))) above = r;
+  };
+  keep_above(best);
+  auto better = [&](const CutPursuitResult& r) {
+    if (adjust) keep_above(r);
+    return std::llabs(count(r) - N) < std::llabs(count(best) - N);
+  };
   // The count falls as alpha grows: bracket N between lo (more points) and hi (fewer), in log alpha.
   double lo = best.alpha, hi = best.alpha;
   long long n_lo = count(best), n_hi = count(best);
@@ -76,6 +86,14 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
     if (count(r) >= N) lo = mid;
     else hi = mid;
     if (better(r)) best = std::move(r);
+  }
+  if (std::llabs(count(best) - N) > tol && adjust && above.points.rows() > 0) {
+    const long long from = count(above);
+    adjust(above, N, progress ? &relay : nullptr);
+    if (std::llabs(count(above) - N) <= tol) {
+      best = std::move(above);
+      best.adjusted_from = from;
+    }
   }
   best.solves = solves;
   best.target_reached = std::llabs(count(best) - N) <= tol;

@@ -18,6 +18,11 @@ namespace mf {
 /// which is null when the search has no progress callback.
 using SolveAtAlpha = std::function<CutPursuitResult(double alpha, Progress* progress)>;
 
+/// Brings a result with more points than the target down to `target` points on its own
+/// partition (merging adjacent parts), for when no alpha gives the target count: the count
+/// jumps across it as alpha varies.
+using AdjustToCount = std::function<void(CutPursuitResult& r, long long target, Progress* progress)>;
+
 struct AlphaSearchOptions {
   long long target = 0;     ///< output points wanted, in [1, #P]
   double tolerance = 0.01;  ///< relative: reached when |count - target| <= floor(tolerance * target)
@@ -41,7 +46,11 @@ AlphaSearchOptions alpha_search_options(const CutPursuitL0Options& opt, const Gr
 /// target is outside [1, num_points], below opt.min_count (beyond the tolerance) or above the
 /// most points the solver gives at alpha -> 0 (the distinct points for l0), Cancelled when
 /// progress asks to stop (between and inside solves).
+/// If the search ends outside the tolerance and `adjust` is given, the result with the fewest
+/// points above the target is adjusted to it (target_reached then says whether that worked, and
+/// `adjusted_from` is its count before the adjustment).
 CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchOptions& opt,
-                                        const SolveAtAlpha& solve, Progress* progress = nullptr);
+                                        const SolveAtAlpha& solve, Progress* progress = nullptr,
+                                        const AdjustToCount& adjust = {});
 
 }  // namespace mf

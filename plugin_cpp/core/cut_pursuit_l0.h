@@ -58,6 +58,9 @@ struct CutPursuitResult {
                                ///< count beta keeps its ratio to alpha)
   int solves = 1;              ///< Cut Pursuit runs (more than one when searching alpha)
   bool target_reached = true;  ///< false if no alpha gave the target count within tolerance
+  long long adjusted_from = 0; ///< > 0: the count jumped across the target as alpha varied, and
+                               ///< the result with this many points was merged down to it
+                               ///< (alpha_search.h); its last energy is then the merged one's
   double seconds_graph = 0, seconds_solve = 0;
 };
 

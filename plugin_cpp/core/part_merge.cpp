@@ -8,7 +8,8 @@
 namespace mf {
 
 double merge_parts_l0(const MatrixXdR& X, const Graph& g, const std::vector<double>& w, double alpha,
-                      std::vector<int>& label, int& count, Progress* progress) {
+                      std::vector<int>& label, int& count, Progress* progress, int target_count) {
+  const bool to_count = target_count > 0;
   const int C = count, d = static_cast<int>(X.cols());
   std::vector<double> n(C, 0.0);
   MatrixXdR S = MatrixXdR::Zero(C, d);
@@ -38,10 +39,11 @@ double merge_parts_l0(const MatrixXdR& X, const Graph& g, const std::vector<doub
     for (const auto& [b, wab] : adj[a])
       if (a < b) {
         const double gg = gain(a, b, wab);
-        if (gg > 0) heap.emplace(gg, -a, -b, 0, 0);
+        if (gg > 0 || to_count) heap.emplace(gg, -a, -b, 0, 0);
       }
   double total = 0;
-  for (long long step = 1; !heap.empty(); ++step) {
+  int left = C;
+  for (long long step = 1; !heap.empty() && !(to_count && left <= target_count); ++step) {
     if (progress && (step & 1023) == 0) progress->tick();
     auto [gg, ma, mb, sa, sb] = heap.top();
     heap.pop();
@@ -50,6 +52,7 @@ double merge_parts_l0(const MatrixXdR& X, const Graph& g, const std::vector<doub
     // Merge b into a (a < b).
     total += gg;
     into[b] = a;
+    --left;
     n[a] += n[b];
     S.row(a) += S.row(b);
     adj[a].erase(b);
@@ -63,7 +66,7 @@ double merge_parts_l0(const MatrixXdR& X, const Graph& g, const std::vector<doub
     ++stamp[a];
     for (const auto& [c, wac] : adj[a]) {
       const double gc = gain(a, c, wac);
-      if (gc > 0) {
+      if (gc > 0 || to_count) {
         const int lo = std::min(a, c), hi = std::max(a, c);
         heap.emplace(gc, -lo, -hi, stamp[lo], stamp[hi]);
       }

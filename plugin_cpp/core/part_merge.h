@@ -15,7 +15,9 @@ namespace mf {
 /// 1/2 |a||b|/(|a|+|b|) ||mean_a - mean_b||^2 - alpha * w(a, b). Deterministic: ties go to the
 /// smaller part ids. Relabels in place (parts numbered by first appearance in `label`'s old ids
 /// order) and returns the decrease of J0 (>= 0). Throws Cancelled on a stop request.
+/// target_count > 0 instead merges best first whatever the sign of the change, until `count` is
+/// target_count (or no two parts are adjacent); the return value may then be negative.
 double merge_parts_l0(const MatrixXdR& X, const Graph& g, const std::vector<double>& w, double alpha,
-                      std::vector<int>& label, int& count, Progress* progress = nullptr);
+                      std::vector<int>& label, int& count, Progress* progress = nullptr, int target_count = 0);
 
 }  // namespace mf

@@ -8,6 +8,7 @@
 
 #include "alpha_search.h"
 #include "octree.h"
+#include "part_merge.h"
 #include "triangle_mesh.h"
 
 namespace mf {
@@ -131,8 +132,27 @@ CutPursuitResult sparsify_unscaled(const MatrixXdR& P, const MatrixX3iR& F, cons
       r.beta = o.reduced == ReducedRegularizer::Mean ? 0.0 : o.beta;
       return r;
     };
+    // When the count jumps across the target as alpha varies: merge the adjacent parts of the
+    // nearest result above it with the closest values (Ward's cost on the values, part_merge.h)
+    // down to the target; its energy J is appended (higher than the converged one).
+    auto adjust = [&](CutPursuitResult& r, long long target, Progress* pr) {
+      MatrixXdR f(P.rows(), P.cols());
+      for (Eigen::Index u = 0; u < P.rows(); ++u) f.row(u) = r.points.row(r.labels[u]);
+      int C = static_cast<int>(r.points.rows());
+      merge_parts_l0(f, g, std::vector<double>(g.num_edges(), 0.0), 0.0, r.labels, C, pr, static_cast<int>(target));
+      MatrixXdR pts = MatrixXdR::Zero(C, P.cols());
+      std::vector<int> sizes(C, 0);
+      for (Eigen::Index u = 0; u < P.rows(); ++u) pts.row(r.labels[u]) += f.row(u), ++sizes[r.labels[u]];
+      for (int c = 0; c < C; ++c) pts.row(c) /= sizes[c];
+      r.points = std::move(pts);
+      r.sizes = std::move(sizes);
+      for (Eigen::Index u = 0; u < P.rows(); ++u) f.row(u) = r.points.row(r.labels[u]);
+      o.alpha = r.alpha;
+      o.beta = ratio * r.alpha;
+      r.energy.push_back(cut_pursuit_energy(P, f, g, o, r.scale));
+    };
     if (opt.l0.target_points > 0) {
-      res = search_alpha_for_count(P.rows(), alpha_search_options(opt.l0, g), solve, progress);
+      res = search_alpha_for_count(P.rows(), alpha_search_options(opt.l0, g), solve, progress, adjust);
     } else {
       res = solve(opt.l0.alpha, progress);
       res.alpha = opt.l0.alpha;

@@ -27,6 +27,7 @@ nb::dict to_dict(mf::CutPursuitResult&& r) {
   d["beta"] = r.beta;
   d["solves"] = r.solves;
   d["target_reached"] = r.target_reached;
+  d["adjusted_from"] = r.adjusted_from;
   d["energy"] = r.energy;
   d["iterations"] = r.iterations;
   d["converged"] = r.converged;
