@@ -24,81 +24,108 @@ void validate_common(double alpha, double r_p, int K, double eps, int cg, double
   require(threads >= 0, w + "threads must be >= 0 (0 = all)");
 }
 
-inline Eigen::RowVector3d row_times(const int* outer, const int* inner, const double* val, const Field3& X,
-                                    Eigen::Index i) {
-  Eigen::RowVector3d y = Eigen::RowVector3d::Zero();
-  for (int k = outer[i]; k < outer[i + 1]; ++k) y += val[k] * X.row(inner[k]);
-  return y;
+/// Row i of a row-major sparse matrix (outer/inner/val) times a #cols by 3 row-major field X,
+/// into y[0..2]: the terms added in storage order, as Eigen's row product would (bit for bit).
+inline void row_times3(const int* outer, const int* inner, const double* val, const double* X, Eigen::Index i,
+                       double* y) {
+  double y0 = 0, y1 = 0, y2 = 0;
+  for (int k = outer[i]; k < outer[i + 1]; ++k) {
+    const double v = val[k];
+    const double* x = X + 3 * static_cast<Eigen::Index>(inner[k]);
+    y0 += v * x[0];
+    y1 += v * x[1];
+    y2 += v * x[2];
+  }
+  y[0] = y0;
+  y[1] = y1;
+  y[2] = y2;
 }
 
 /// Y = A X for a row-major sparse A and a #cols(A) by 3 field.
 void spmv3(int nt, const SparseMatrixR& A, const Field3& X, Field3& Y) {
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const double* val = A.valuePtr();
   Y.resize(A.rows(), 3);
   for_chunks(nt, A.rows(), [&](Eigen::Index b, Eigen::Index e) {
-    for (Eigen::Index i = b; i < e; ++i) Y.row(i) = row_times(outer, inner, val, X, i);
+    for (Eigen::Index i = b; i < e; ++i) row_times3(A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(), X.data(), i, Y.row(i).data());
   });
 }
 
+/// Work arrays of pcg, kept across the outer iterations (no allocation per call).
+struct CgWork {
+  Field3 R, P, Q;
+  explicit CgWork(Eigen::Index n) : R(n, 3), P(n, 3), Q(n, 3) {}
+};
+
 /// Jacobi-preconditioned CG on A X = B (A symmetric positive definite, #F by #F, row-major),
-/// the three columns at once with their own step lengths, from X, `iters` steps.
+/// the three columns at once with their own step lengths, from X, `iters` steps. B is given row
+/// by row, rhs(i, double out[3]), and never stored: its rows are made in the pass that forms the
+/// initial residual. Z = dinv R is recomputed where needed rather than stored.
 /// Stops early once every column's preconditioned residual norm is below `tol` times that of B.
 /// Throws Cancelled (between steps) when `progress` was asked to stop.
-int pcg(int nt, const SparseMatrixR& A, const Eigen::VectorXd& dinv, const Field3& B, Field3& X, int iters, double tol,
-        Progress* progress) {
+template <class Rhs>
+int pcg(int nt, const SparseMatrixR& A, const Eigen::VectorXd& dinv, Rhs&& rhs, Field3& X, int iters, double tol,
+        Progress* progress, CgWork& w) {
+  using Array6d = Eigen::Array<double, 6, 1>;
   const Eigen::Index n = A.rows();
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const double* val = A.valuePtr();
-  Field3 R(n, 3), Z(n, 3), P(n, 3), Q(n, 3);
-  const Eigen::Array3d bb = sum_chunks(nt, n, [&](Eigen::Index b, Eigen::Index e) {
-    Eigen::Array3d s = Eigen::Array3d::Zero();
-    for (Eigen::Index i = b; i < e; ++i) s += dinv[i] * B.row(i).array().square().transpose();
-    return s;
-  });
-  Eigen::Array3d rz = sum_chunks(nt, n, [&](Eigen::Index b, Eigen::Index e) {
-    Eigen::Array3d s = Eigen::Array3d::Zero();
-    for (Eigen::Index i = b; i < e; ++i) {
-      R.row(i) = B.row(i) - row_times(outer, inner, val, X, i);
-      Z.row(i) = dinv[i] * R.row(i);
-      P.row(i) = Z.row(i);
-      s += (R.row(i).array() * Z.row(i).array()).transpose();
+  double* x = X.data();
+  double* R = w.R.data();
+  double* P = w.P.data();
+  double* Q = w.Q.data();
+  const double* di = dinv.data();
+  // sum dinv b^2 (for the stopping test) and r . z of the initial residual.
+  const Array6d init = sum_chunks(nt, n, [&](Eigen::Index b0, Eigen::Index e) {
+    Array6d s = Array6d::Zero();
+    for (Eigen::Index i = b0; i < e; ++i) {
+      double bi[3], ax[3];
+      rhs(i, bi);
+      row_times3(outer, inner, val, x, i, ax);
+      for (int c = 0; c < 3; ++c) {
+        s[c] += di[i] * (bi[c] * bi[c]);
+        const double r = bi[c] - ax[c], z = di[i] * r;
+        R[3 * i + c] = r;
+        P[3 * i + c] = z;
+        s[3 + c] += r * z;
+      }
     }
     return s;
   });
+  const Eigen::Array3d bb = init.head<3>();
+  Eigen::Array3d rz = init.tail<3>();
   const Eigen::Array3d stop = (tol * tol) * bb + 1e-300;
   int it = 0;
   for (; it < iters; ++it) {
     if ((rz.abs() <= stop).all()) break;
     if (progress) progress->tick();  // one CG step on a large mesh is tens of milliseconds
-    const Eigen::Array3d pq = sum_chunks(nt, n, [&](Eigen::Index b, Eigen::Index e) {
+    const Eigen::Array3d pq = sum_chunks(nt, n, [&](Eigen::Index b0, Eigen::Index e) {
       Eigen::Array3d s = Eigen::Array3d::Zero();
-      for (Eigen::Index i = b; i < e; ++i) {
-        const Eigen::RowVector3d q = row_times(outer, inner, val, P, i);
-        Q.row(i) = q;
-        s += (P.row(i).array() * q.array()).transpose();
+      for (Eigen::Index i = b0; i < e; ++i) {
+        double* q = Q + 3 * i;
+        row_times3(outer, inner, val, P, i, q);
+        for (int c = 0; c < 3; ++c) s[c] += P[3 * i + c] * q[c];
       }
       return s;
     });
     Eigen::Array3d a;
     for (int c = 0; c < 3; ++c) a[c] = pq[c] > 0 ? rz[c] / pq[c] : 0.0;
-    const Eigen::Array3d rz_new = sum_chunks(nt, n, [&](Eigen::Index b, Eigen::Index e) {
+    const Eigen::Array3d rz_new = sum_chunks(nt, n, [&](Eigen::Index b0, Eigen::Index e) {
       Eigen::Array3d s = Eigen::Array3d::Zero();
-      for (Eigen::Index i = b; i < e; ++i) {
-        X.row(i).array() += a.transpose() * P.row(i).array();
-        R.row(i).array() -= a.transpose() * Q.row(i).array();
-        Z.row(i) = dinv[i] * R.row(i);
-        s += (R.row(i).array() * Z.row(i).array()).transpose();
-      }
+      for (Eigen::Index i = b0; i < e; ++i)
+        for (int c = 0; c < 3; ++c) {
+          const Eigen::Index k = 3 * i + c;
+          x[k] += a[c] * P[k];
+          R[k] -= a[c] * Q[k];
+          s[c] += R[k] * (di[i] * R[k]);
+        }
       return s;
     });
     Eigen::Array3d b;
     for (int c = 0; c < 3; ++c) b[c] = rz[c] > 0 ? rz_new[c] / rz[c] : 0.0;
     if (it + 1 < iters)
       for_chunks(nt, n, [&](Eigen::Index b0, Eigen::Index e) {
-        for (Eigen::Index i = b0; i < e; ++i) P.row(i).array() = Z.row(i).array() + b.transpose() * P.row(i).array();
+        for (Eigen::Index i = b0; i < e; ++i)
+          for (int c = 0; c < 3; ++c) P[3 * i + c] = di[i] * R[3 * i + c] + b[c] * P[3 * i + c];
       });
     rz = rz_new;
   }
@@ -163,59 +190,67 @@ NormalFilterResult run_alm(const AlmProblem& pb, const Field3& Nin, double alpha
 
   NormalFilterResult res;
   Field3 N = Nin, Nprev = Field3::Zero(nf, 3);  // N^{-1} = 0
-  Field3 p = Field3::Zero(m, 3), lambda = Field3::Zero(m, 3), g(m, 3), rhs(nf, 3), tmp(m, 3);
+  // The multipliers and r p + lambda, the line field the right-hand side of (26) is made of (p
+  // itself is not needed).
+  Field3 lambda = Field3::Zero(m, 3), rp_lambda = Field3::Zero(m, 3);
+  CgWork work(nf);
   Eigen::VectorXd w = dyn ? dynamic_weights_of(nt, pb, Nin) : Eigen::VectorXd::Ones(m), wnext;
   const double norm_scale = std::sqrt(pb.area.sum());
+  const int* bo = B.outerIndexPtr();
+  const int* bi = B.innerIndexPtr();
+  const double* bv = B.valuePtr();
+  const int* to = BtMu.outerIndexPtr();
+  const int* ti = BtMu.innerIndexPtr();
+  const double* tv = BtMu.valuePtr();
   for (int k = 0; k < K; ++k) {
     if (progress) progress->report(static_cast<int>(100.0 * k / K), stage);
     // N-subproblem (26) by CG from the previous iterate, then projection onto the unit sphere.
-    for_chunks(nt, m, [&](Eigen::Index b0, Eigen::Index e0) {
-      for (Eigen::Index l = b0; l < e0; ++l) tmp.row(l) = r * p.row(l) + lambda.row(l);
-    });
-    spmv3(nt, BtMu, tmp, rhs);
-    rhs += SNin;
-    pcg(nt, A, dinv, rhs, N, cg_iters, cg_tol, progress);
-    for_chunks(nt, nf, [&](Eigen::Index b0, Eigen::Index e0) {
+    pcg(
+        nt, A, dinv,
+        [&](Eigen::Index f, double* out) {
+          row_times3(to, ti, tv, rp_lambda.data(), f, out);
+          for (int c = 0; c < 3; ++c) out[c] += SNin(f, c);
+        },
+        N, cg_iters, cg_tol, progress, work);
+    // Projection, with the change against N^{k-1} and the fidelity term in the same pass.
+    const Eigen::Array3d face_sums = sum_chunks(nt, nf, [&](Eigen::Index b0, Eigen::Index e0) {
+      double d = 0, fid = 0;
       for (Eigen::Index f = b0; f < e0; ++f) {
         const double len = N.row(f).norm();
         if (len > 0 && std::isfinite(len)) N.row(f) /= len;
         else N.row(f) = Nin.row(f);
+        d += pb.area[f] * (N.row(f) - Nprev.row(f)).squaredNorm();
+        fid += pb.area[f] * (N.row(f) - Nin.row(f)).squaredNorm();
+        Nprev.row(f) = N.row(f);
       }
+      return Eigen::Array3d(d, fid, 0);
     });
-    // p-subproblem (27)-(28): p_l = max(0, 1 - w_l / (r |xi_l|)) xi_l, xi = grad2 N - lambda / r.
-    spmv3(nt, B, N, g);
     // Weights (21) of N^k for the next iteration (the model (32) has its own weight operator).
     const bool own_weights = dyn && pb.C != pb.B;
     if (own_weights) wnext = dynamic_weights_of(nt, pb, N);
+    // p-subproblem (27)-(28): p_l = max(0, 1 - w_l / (r |xi_l|)) xi_l, xi = grad2 N - lambda / r,
+    // with grad2 N made row by row.
     const Eigen::Array3d line_sums = sum_chunks(nt, m, [&](Eigen::Index b0, Eigen::Index e0) {
       double reg = 0;
       for (Eigen::Index l = b0; l < e0; ++l) {
-        const Eigen::RowVector3d gl = g.row(l);
+        Eigen::RowVector3d gl;
+        row_times3(bo, bi, bv, N.data(), l, gl.data());
         const Eigen::RowVector3d xi = gl - lambda.row(l) / r;
         const double nx = xi.norm(), thr = w[l] / r;
         const Eigen::RowVector3d pl = nx > thr ? Eigen::RowVector3d((1.0 - thr / nx) * xi) : Eigen::RowVector3d::Zero();
-        p.row(l) = pl;
         lambda.row(l) += r * (pl - gl);  // multiplier update
+        rp_lambda.row(l) = r * pl + lambda.row(l);
         const double n2 = gl.squaredNorm();
         if (dyn && !own_weights) w[l] = std::exp(-n2 * n2);  // after its use in the shrinkage
         reg += (own_weights ? wnext[l] : w[l]) * std::sqrt(n2) * pb.mu[l];  // E(N^k), weights of N^k
       }
       return Eigen::Array3d(reg, 0, 0);
     });
-    const Eigen::Array3d face_sums = sum_chunks(nt, nf, [&](Eigen::Index b0, Eigen::Index e0) {
-      double d = 0, fid = 0;
-      for (Eigen::Index f = b0; f < e0; ++f) {
-        d += pb.area[f] * (N.row(f) - Nprev.row(f)).squaredNorm();
-        fid += pb.area[f] * (N.row(f) - Nin.row(f)).squaredNorm();
-      }
-      return Eigen::Array3d(d, fid, 0);
-    });
     if (own_weights) w.swap(wnext);
     const double diff = std::sqrt(face_sums[0]) / norm_scale;
     res.change.push_back(diff);
     res.energy.push_back(line_sums[0] + 0.5 * alpha * face_sums[1]);
     res.iterations = k + 1;
-    Nprev = N;
     if (diff < eps) {
       res.converged = true;
       break;
