@@ -60,12 +60,17 @@ struct CgWork {
 /// by row, rhs(i, double out[3]), and never stored: its rows are made in the pass that forms the
 /// initial residual. Z = dinv R is recomputed where needed rather than stored.
 /// Stops early once every column's preconditioned residual norm is below `tol` times that of B.
-/// Throws Cancelled (between steps) when `progress` was asked to stop.
+/// Throws Cancelled (after the step) when `progress` was asked to stop.
+///
+/// One parallel region for the whole solve (a CG step on a 13k-face mesh is ~0.2 ms, so waking
+/// threads for each of its loops cost more than the loops). The dot products are summed per
+/// fixed chunk of rows (parallel_chunks.h) and every thread adds the chunk sums in chunk order
+/// itself: all threads take the same decisions, and the result does not depend on their number.
 template <class Rhs>
 int pcg(int nt, const SparseMatrixR& A, const Eigen::VectorXd& dinv, Rhs&& rhs, Field3& X, int iters, double tol,
         Progress* progress, CgWork& w) {
   using Array6d = Eigen::Array<double, 6, 1>;
-  const Eigen::Index n = A.rows();
+  const Eigen::Index n = A.rows(), nc = (n + kChunk - 1) / kChunk;
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const double* val = A.valuePtr();
@@ -74,62 +79,89 @@ int pcg(int nt, const SparseMatrixR& A, const Eigen::VectorXd& dinv, Rhs&& rhs, 
   double* P = w.P.data();
   double* Q = w.Q.data();
   const double* di = dinv.data();
-  // sum dinv b^2 (for the stopping test) and r . z of the initial residual.
-  const Array6d init = sum_chunks(nt, n, [&](Eigen::Index b0, Eigen::Index e) {
-    Array6d s = Array6d::Zero();
-    for (Eigen::Index i = b0; i < e; ++i) {
-      double bi[3], ax[3];
-      rhs(i, bi);
-      row_times3(outer, inner, val, x, i, ax);
-      for (int c = 0; c < 3; ++c) {
-        s[c] += di[i] * (bi[c] * bi[c]);
-        const double r = bi[c] - ax[c], z = di[i] * r;
-        R[3 * i + c] = r;
-        P[3 * i + c] = z;
-        s[3 + c] += r * z;
-      }
-    }
+  // Chunk sums; each is read by all threads between the barrier after the loop that writes it
+  // and the barrier after the next loop, before it is written again.
+  std::vector<Array6d> init_part(static_cast<size_t>(nc));
+  std::vector<Eigen::Array3d> pq_part(static_cast<size_t>(nc)), rz_part(static_cast<size_t>(nc));
+  auto total = [nc](const auto& part) {
+    auto s = part[0];
+    for (Eigen::Index c = 1; c < nc; ++c) s += part[c];
     return s;
-  });
-  const Eigen::Array3d bb = init.head<3>();
-  Eigen::Array3d rz = init.tail<3>();
-  const Eigen::Array3d stop = (tol * tol) * bb + 1e-300;
-  int it = 0;
-  for (; it < iters; ++it) {
-    if ((rz.abs() <= stop).all()) break;
-    if (progress) progress->tick();  // one CG step on a large mesh is tens of milliseconds
-    const Eigen::Array3d pq = sum_chunks(nt, n, [&](Eigen::Index b0, Eigen::Index e) {
-      Eigen::Array3d s = Eigen::Array3d::Zero();
-      for (Eigen::Index i = b0; i < e; ++i) {
-        double* q = Q + 3 * i;
-        row_times3(outer, inner, val, P, i, q);
-        for (int c = 0; c < 3; ++c) s[c] += P[3 * i + c] * q[c];
-      }
-      return s;
-    });
-    Eigen::Array3d a;
-    for (int c = 0; c < 3; ++c) a[c] = pq[c] > 0 ? rz[c] / pq[c] : 0.0;
-    const Eigen::Array3d rz_new = sum_chunks(nt, n, [&](Eigen::Index b0, Eigen::Index e) {
-      Eigen::Array3d s = Eigen::Array3d::Zero();
-      for (Eigen::Index i = b0; i < e; ++i)
-        for (int c = 0; c < 3; ++c) {
-          const Eigen::Index k = 3 * i + c;
-          x[k] += a[c] * P[k];
-          R[k] -= a[c] * Q[k];
-          s[c] += R[k] * (di[i] * R[k]);
+  };
+  int its = 0;
+  bool stop_requested = false;  // written by the master before a barrier, read by all after it
+#pragma omp parallel num_threads(nt) if (nc > 1 && nt > 1)
+  {
+    // sum dinv b^2 (for the stopping test) and r . z of the initial residual.
+#pragma omp for schedule(static, 1)
+    for (Eigen::Index c = 0; c < nc; ++c) {
+      Array6d s = Array6d::Zero();
+      for (Eigen::Index i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) {
+        double bi[3], ax[3];
+        rhs(i, bi);
+        row_times3(outer, inner, val, x, i, ax);
+        for (int k = 0; k < 3; ++k) {
+          s[k] += di[i] * (bi[k] * bi[k]);
+          const double r = bi[k] - ax[k], z = di[i] * r;
+          R[3 * i + k] = r;
+          P[3 * i + k] = z;
+          s[3 + k] += r * z;
         }
-      return s;
-    });
-    Eigen::Array3d b;
-    for (int c = 0; c < 3; ++c) b[c] = rz[c] > 0 ? rz_new[c] / rz[c] : 0.0;
-    if (it + 1 < iters)
-      for_chunks(nt, n, [&](Eigen::Index b0, Eigen::Index e) {
-        for (Eigen::Index i = b0; i < e; ++i)
-          for (int c = 0; c < 3; ++c) P[3 * i + c] = di[i] * R[3 * i + c] + b[c] * P[3 * i + c];
-      });
-    rz = rz_new;
+      }
+      init_part[c] = s;
+    }
+    const Array6d init = total(init_part);
+    const Eigen::Array3d stop = (tol * tol) * init.head<3>() + 1e-300;
+    Eigen::Array3d rz = init.tail<3>();
+    int it = 0;
+    for (; it < iters; ++it) {
+      if ((rz.abs() <= stop).all()) break;
+#pragma omp master
+      if (progress && progress->poll()) stop_requested = true;
+#pragma omp for schedule(static, 1)
+      for (Eigen::Index c = 0; c < nc; ++c) {
+        Eigen::Array3d s = Eigen::Array3d::Zero();
+        for (Eigen::Index i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) {
+          double* q = Q + 3 * i;
+          row_times3(outer, inner, val, P, i, q);
+          for (int k = 0; k < 3; ++k) s[k] += P[3 * i + k] * q[k];
+        }
+        pq_part[c] = s;
+      }
+      const Eigen::Array3d pq = total(pq_part);
+      Eigen::Array3d a;
+      for (int k = 0; k < 3; ++k) a[k] = pq[k] > 0 ? rz[k] / pq[k] : 0.0;
+#pragma omp for schedule(static, 1)
+      for (Eigen::Index c = 0; c < nc; ++c) {
+        Eigen::Array3d s = Eigen::Array3d::Zero();
+        for (Eigen::Index j = 3 * c * kChunk, e = 3 * std::min(n, (c + 1) * kChunk); j < e; ++j) {
+          const int k = static_cast<int>(j % 3);
+          x[j] += a[k] * P[j];
+          R[j] -= a[k] * Q[j];
+          s[k] += R[j] * (di[j / 3] * R[j]);
+        }
+        rz_part[c] = s;
+      }
+      const Eigen::Array3d rz_new = total(rz_part);
+      if (stop_requested) {  // the step is complete: X is a valid iterate
+        ++it;
+        break;
+      }
+      Eigen::Array3d b;
+      for (int k = 0; k < 3; ++k) b[k] = rz[k] > 0 ? rz_new[k] / rz[k] : 0.0;
+      if (it + 1 < iters) {
+#pragma omp for schedule(static, 1)
+        for (Eigen::Index c = 0; c < nc; ++c)
+          for (Eigen::Index j = 3 * c * kChunk, e = 3 * std::min(n, (c + 1) * kChunk); j < e; ++j)
+            P[j] = di[j / 3] * R[j] + b[j % 3] * P[j];
+      }
+      rz = rz_new;
+    }
+#pragma omp master
+    its = it;
   }
-  return it;
+  if (progress) progress->check();
+  return its;
 }
 
 /// The model: min sum_m w_m |(B N)_m| mu_m + alpha/2 ||N - Nin||_V^2 on |N_tau| = 1, with weights
