@@ -120,27 +120,40 @@ int pcg(int nt, const SparseMatrixR& A, const Eigen::VectorXd& dinv, Rhs&& rhs, 
       if (progress && progress->poll()) stop_requested = true;
 #pragma omp for schedule(static, 1)
       for (Eigen::Index c = 0; c < nc; ++c) {
-        Eigen::Array3d s = Eigen::Array3d::Zero();
+        double s0 = 0, s1 = 0, s2 = 0;
         for (Eigen::Index i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) {
           double* q = Q + 3 * i;
+          const double* pi = P + 3 * i;
           row_times3(outer, inner, val, P, i, q);
-          for (int k = 0; k < 3; ++k) s[k] += P[3 * i + k] * q[k];
+          s0 += pi[0] * q[0];
+          s1 += pi[1] * q[1];
+          s2 += pi[2] * q[2];
         }
-        pq_part[c] = s;
+        pq_part[c] = Eigen::Array3d(s0, s1, s2);
       }
       const Eigen::Array3d pq = total(pq_part);
       Eigen::Array3d a;
       for (int k = 0; k < 3; ++k) a[k] = pq[k] > 0 ? rz[k] / pq[k] : 0.0;
+      const double a0 = a[0], a1 = a[1], a2 = a[2];
 #pragma omp for schedule(static, 1)
       for (Eigen::Index c = 0; c < nc; ++c) {
-        Eigen::Array3d s = Eigen::Array3d::Zero();
-        for (Eigen::Index j = 3 * c * kChunk, e = 3 * std::min(n, (c + 1) * kChunk); j < e; ++j) {
-          const int k = static_cast<int>(j % 3);
-          x[j] += a[k] * P[j];
-          R[j] -= a[k] * Q[j];
-          s[k] += R[j] * (di[j / 3] * R[j]);
+        double s0 = 0, s1 = 0, s2 = 0;  // scalars, not an indexed array: they stay in registers
+        for (Eigen::Index i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) {
+          double* xi = x + 3 * i;
+          double* ri = R + 3 * i;
+          const double* pi = P + 3 * i;
+          const double* qi = Q + 3 * i;
+          xi[0] += a0 * pi[0];
+          xi[1] += a1 * pi[1];
+          xi[2] += a2 * pi[2];
+          ri[0] -= a0 * qi[0];
+          ri[1] -= a1 * qi[1];
+          ri[2] -= a2 * qi[2];
+          s0 += ri[0] * (di[i] * ri[0]);
+          s1 += ri[1] * (di[i] * ri[1]);
+          s2 += ri[2] * (di[i] * ri[2]);
         }
-        rz_part[c] = s;
+        rz_part[c] = Eigen::Array3d(s0, s1, s2);
       }
       const Eigen::Array3d rz_new = total(rz_part);
       if (stop_requested) {  // the step is complete: X is a valid iterate
@@ -151,9 +164,16 @@ int pcg(int nt, const SparseMatrixR& A, const Eigen::VectorXd& dinv, Rhs&& rhs, 
       for (int k = 0; k < 3; ++k) b[k] = rz[k] > 0 ? rz_new[k] / rz[k] : 0.0;
       if (it + 1 < iters) {
 #pragma omp for schedule(static, 1)
-        for (Eigen::Index c = 0; c < nc; ++c)
-          for (Eigen::Index j = 3 * c * kChunk, e = 3 * std::min(n, (c + 1) * kChunk); j < e; ++j)
-            P[j] = di[j / 3] * R[j] + b[j % 3] * P[j];
+        for (Eigen::Index c = 0; c < nc; ++c) {
+          const double b0 = b[0], b1 = b[1], b2 = b[2];
+          for (Eigen::Index i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) {
+            double* pi = P + 3 * i;
+            const double* ri = R + 3 * i;
+            pi[0] = di[i] * ri[0] + b0 * pi[0];
+            pi[1] = di[i] * ri[1] + b1 * pi[1];
+            pi[2] = di[i] * ri[2] + b2 * pi[2];
+          }
+        }
       }
       rz = rz_new;
     }
