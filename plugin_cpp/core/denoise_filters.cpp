@@ -12,6 +12,12 @@ namespace {
 
 const char* kSimplify = "simplify the mesh first (pymeshlab: meshing_decimation_quadric_edge_collapse)";
 
+VertexUpdateOptions update_options(const ParamValues& v, int threads) {
+  VertexUpdateOptions u = vertex_update_options(v);
+  u.threads = threads;
+  return u;
+}
+
 using Runner = std::function<DenoiseResult(const MatrixXdR&, const MatrixX3iR&, const ParamValues&, int, Progress*)>;
 
 struct Entry {
@@ -25,31 +31,31 @@ const std::vector<Entry>& entries() {
        [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
          HighOrderOptions o = high_order_options(v);
          o.threads = threads;
-         return denoise_high_order(V, F, o, vertex_update_options(v), p);
+         return denoise_high_order(V, F, o, update_options(v, threads), p);
        }},
       {"apply_coord_laplacian_normal_denoising",
        [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
          LaplacianOptions o = laplacian_options(v);
          o.threads = threads;
-         return denoise_laplacian(V, F, o, vertex_update_options(v), p);
+         return denoise_laplacian(V, F, o, update_options(v, threads), p);
        }},
       {"apply_coord_tv_normal_denoising",
        [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
          TvOptions o = tv_options(v);
          o.threads = threads;
-         return denoise_tv(V, F, o, vertex_update_options(v), p);
+         return denoise_tv(V, F, o, update_options(v, threads), p);
        }},
       {"apply_coord_bilateral_normal_denoising",
        [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
          BilateralOptions o = bilateral_options(v);
          o.threads = threads;
-         return denoise_bilateral(V, F, o, vertex_update_options(v), p);
+         return denoise_bilateral(V, F, o, update_options(v, threads), p);
        }},
       {"apply_coord_l0_denoising",
        [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
          L0DenoiseOptions o = l0_options(v);
          o.threads = threads;
-         const VertexUpdateOptions u = vertex_update_options(v);
+         const VertexUpdateOptions u = update_options(v, threads);
          return denoise_l0(V, F, o, v.at("folding_free_update") != 0 ? &u : nullptr, p);
        }},
   };

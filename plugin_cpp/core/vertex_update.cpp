@@ -2,47 +2,112 @@
 
 #include <Eigen/Geometry>
 #include <LBFGS.h>
+#include <omp.h>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
+
+#include "parallel_chunks.h"
 
 namespace mf {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-// Energy (30) and gradient on raw row-major #V by 3 arrays.
+// Face term of (30), -s N . n, and its gradient at the face's three corners (g[3 k + c]: corner
+// k, coordinate c, to be subtracted); false (and nothing) for a face of zero area at X.
+inline bool face_term(const double* X, const MatrixX3iR& F, const Field3& N, const Eigen::VectorXd& s, Eigen::Index f,
+                      double* term, double* g) {
+  const int i = F(f, 0), j = F(f, 1), k = F(f, 2);
+  const Eigen::Map<const Vec3> vi(X + 3 * i), vj(X + 3 * j), vk(X + 3 * k);
+  const Vec3 c = (vj - vi).cross(vk - vi);
+  const double len = c.norm();
+  if (!(len > 0)) return false;
+  const Vec3 n = c / len, Nt = N.row(f).transpose();
+  if (g) {
+    const Vec3 pn = (Nt - Nt.dot(n) * n) * (s[f] / len);  // s P N / |c|
+    Eigen::Map<Vec3> gi(g), gj(g + 3), gk(g + 6);
+    gi = (vj - vk).cross(pn);
+    gj = (vk - vi).cross(pn);
+    gk = (vi - vj).cross(pn);
+  }
+  *term = s[f] * Nt.dot(n);
+  return true;
+}
+
+// Evaluator of (30) and its gradient on raw row-major #V by 3 arrays. The face terms are made in
+// parallel and the gradient gathered per vertex over its corners in increasing face order, the
+// order a sequential scatter over the faces adds them in, and the two sums run sequentially: the
+// result is the same bit for bit for any number of threads.
+struct FoldingFreeEnergy {
+  const MatrixX3iR& F;
+  const Field3& N;
+  const Eigen::VectorXd& s;
+  const double* Vin;
+  Eigen::Index nv;
+  double eta;
+  int nt;
+  std::vector<int> start, corner;  // corners (3 f + k) of vertex v: corner[start[v] .. start[v + 1])
+  std::vector<double> term, grad;  // per face: the term, and 9 gradient entries (with a gradient)
+  std::vector<char> ok;            // per face: of positive area
+
+  FoldingFreeEnergy(const MatrixX3iR& F_, const Field3& N_, const Eigen::VectorXd& s_, const double* Vin_,
+                    Eigen::Index nv_, double eta_, int nt_)
+      : F(F_), N(N_), s(s_), Vin(Vin_), nv(nv_), eta(eta_), nt(nt_), start(static_cast<size_t>(nv_) + 1, 0),
+        corner(3 * static_cast<size_t>(F_.rows())), term(static_cast<size_t>(F_.rows())),
+        grad(9 * static_cast<size_t>(F_.rows())), ok(static_cast<size_t>(F_.rows())) {
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) ++start[F(f, k) + 1];
+    for (Eigen::Index v = 0; v < nv; ++v) start[v + 1] += start[v];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) corner[fill[F(f, k)]++] = static_cast<int>(3 * f + k);
+  }
+
+  double operator()(const double* X, double* G) {
+    const Eigen::Index nf = F.rows();
+    for_chunks(nt, nf, [&](Eigen::Index b, Eigen::Index e) {
+      for (Eigen::Index f = b; f < e; ++f) ok[f] = face_term(X, F, N, s, f, &term[f], G ? grad.data() + 9 * f : nullptr);
+    });
+    bool degenerate = false;
+    double e = 0;
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      if (!ok[f]) degenerate = true;
+      else e -= term[f];
+    }
+    if (G)
+      for_chunks(nt, nv, [&](Eigen::Index b, Eigen::Index end) {
+        for (Eigen::Index v = b; v < end; ++v) {
+          double g0 = 0, g1 = 0, g2 = 0;
+          for (int q = start[v]; q < start[v + 1]; ++q) {
+            const int c = corner[q];
+            const double* gc = grad.data() + 9 * (c / 3) + 3 * (c % 3);
+            if (!ok[c / 3]) continue;  // zero-area face: no contribution
+            g0 -= gc[0];
+            g1 -= gc[1];
+            g2 -= gc[2];
+          }
+          G[3 * v] = g0 + eta * (X[3 * v] - Vin[3 * v]);
+          G[3 * v + 1] = g1 + eta * (X[3 * v + 1] - Vin[3 * v + 1]);
+          G[3 * v + 2] = g2 + eta * (X[3 * v + 2] - Vin[3 * v + 2]);
+        }
+      });
+    double fid = 0;
+    for (Eigen::Index a = 0; a < 3 * nv; ++a) {
+      const double d = X[a] - Vin[a];
+      fid += d * d;
+    }
+    e += 0.5 * eta * fid;
+    return degenerate ? std::numeric_limits<double>::infinity() : e;
+  }
+};
+
+// Energy (30) and gradient on raw row-major #V by 3 arrays (one thread).
 double ff_energy(const double* X, const MatrixX3iR& F, const Field3& N, const Eigen::VectorXd& s, const double* Vin,
                  Eigen::Index nv, double eta, double* G) {
-  double e = 0;
-  bool degenerate = false;
-  if (G) std::fill(G, G + 3 * nv, 0.0);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int i = F(f, 0), j = F(f, 1), k = F(f, 2);
-    const Eigen::Map<const Vec3> vi(X + 3 * i), vj(X + 3 * j), vk(X + 3 * k);
-    const Vec3 c = (vj - vi).cross(vk - vi);
-    const double len = c.norm();
-    if (!(len > 0)) {
-      degenerate = true;
-      continue;
-    }
-    const Vec3 n = c / len, Nt = N.row(f).transpose();
-    e -= s[f] * Nt.dot(n);
-    if (G) {
-      const Vec3 pn = (Nt - Nt.dot(n) * n) * (s[f] / len);  // s P N / |c|
-      Eigen::Map<Vec3>(G + 3 * i) -= (vj - vk).cross(pn);
-      Eigen::Map<Vec3>(G + 3 * j) -= (vk - vi).cross(pn);
-      Eigen::Map<Vec3>(G + 3 * k) -= (vi - vj).cross(pn);
-    }
-  }
-  double fid = 0;
-  for (Eigen::Index a = 0; a < 3 * nv; ++a) {
-    const double d = X[a] - Vin[a];
-    fid += d * d;
-    if (G) G[a] += eta * d;
-  }
-  e += 0.5 * eta * fid;
-  return degenerate ? std::numeric_limits<double>::infinity() : e;
+  FoldingFreeEnergy E(F, N, s, Vin, nv, eta, 1);
+  return E(X, G);
 }
 
 double orthogonality_energy(const MatrixXdR& X, const MatrixX3iR& F, const Field3& N, const Eigen::VectorXd& s) {
@@ -56,18 +121,14 @@ double orthogonality_energy(const MatrixXdR& X, const MatrixX3iR& F, const Field
 }
 
 struct FoldingFreeFunctor {
-  const MatrixX3iR& F;
-  const Field3& N;
-  const Eigen::VectorXd& s;
-  const MatrixXdR& Vin;
-  double eta;
+  FoldingFreeEnergy& energy;
   Progress* progress;
   int max_iterations;
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x;
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     if (progress) progress->report(0, "folding-free vertex update");
-    const double e = ff_energy(x.data(), F, N, s, Vin.data(), Vin.rows(), eta, grad.data());
+    const double e = energy(x.data(), grad.data());
     if (e < best) {
       best = e;
       best_x = x;
@@ -127,6 +188,7 @@ void VertexUpdateOptions::validate() const {
           "vertex update: unknown method");
   require(std::isfinite(eta) && eta > 0, "vertex update: eta must be positive and finite");
   require(iterations >= 0 && iterations <= 1000000, "vertex update: iterations must be in [0, 1000000]");
+  require(threads >= 0, "vertex update: threads must be >= 0 (0 = all)");
 }
 
 double folding_free_energy(const MatrixXdR& X, const MatrixX3iR& F, const Field3& N, const Eigen::VectorXd& s,
@@ -186,9 +248,10 @@ VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, cons
     param.max_iterations = opt.iterations;
     param.max_linesearch = 40;
     LBFGSpp::LBFGSSolver<double> solver(param);
+    FoldingFreeEnergy energy(Fc, Nt, s, Vc.data(), nu, opt.eta, opt.threads > 0 ? opt.threads : omp_get_max_threads());
     // L-BFGS from x; returns the iterations run and leaves the best point seen in x.
     auto minimize = [&](Eigen::VectorXd& x) {
-      FoldingFreeFunctor fun{Fc, Nt, s, Vc, opt.eta, progress, opt.iterations, std::numeric_limits<double>::infinity(), {}};
+      FoldingFreeFunctor fun{energy, progress, opt.iterations, std::numeric_limits<double>::infinity(), {}};
       double fx = 0;
       int its = opt.iterations;
       try {
