@@ -12,6 +12,12 @@ namespace {
 
 const char* kSimplify = "simplify the mesh first (pymeshlab: meshing_decimation_quadric_edge_collapse)";
 
+VertexUpdateOptions update_options(const ParamValues& v, int threads) {
+  VertexUpdateOptions u = vertex_update_options(v);
+  u.threads = threads;
+  return u;
+}
+
 using Runner = std::function<DenoiseResult(const MatrixXdR&, const MatrixX3iR&, const ParamValues&, int, Progress*)>;
 
 struct Entry {
@@ -27,7 +33,7 @@ Runner two_stage(O (*options)(const ParamValues&),
   return [options, solve](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
     O o = options(v);
     o.threads = threads;
-    return solve(V, F, o, vertex_update_options(v), p);
+    return solve(V, F, o, update_options(v, threads), p);
   };
 }
 
@@ -41,7 +47,7 @@ const std::vector<Entry>& entries() {
        [](const MatrixXdR& V, const MatrixX3iR& F, const ParamValues& v, int threads, Progress* p) {
          L0DenoiseOptions o = l0_options(v);
          o.threads = threads;
-         const VertexUpdateOptions u = vertex_update_options(v);  // optional for l0: its own result is final
+         const VertexUpdateOptions u = update_options(v, threads);  // optional for l0: its own result is final
          return denoise_l0(V, F, o, v.at("folding_free_update") != 0 ? &u : nullptr, p);
        }},
   };
