@@ -3,11 +3,12 @@
 #include <omp.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include "sparse_ldlt.h"
 
 namespace mf {
 namespace {
@@ -55,8 +56,8 @@ double mean_dihedral(const MatrixXdR& P, const MatrixX3iR& F, const MeshTopology
 }
 
 /// A = I + alpha R^T R + beta D^T D with a pattern fixed once (all 4 x 4 stencil blocks and the
-/// diagonal), so the symbolic analysis of the LDLT is done once; values are refilled each step
-/// in a fixed (serial) order.
+/// diagonal), so the ordering and symbolic analysis of the LDLT are done once; values are
+/// refilled each step in a fixed (serial) order.
 struct SystemMatrix {
   Eigen::SparseMatrix<double> A;  // column-major, symmetric, both triangles stored
   std::vector<int> block_slot;    // 16 per stencil: slot of (vertex a, vertex b), a-major
@@ -189,8 +190,8 @@ L0DenoiseResult l0_denoise(const MatrixXdR& V, const MatrixX3iR& F, const L0Deno
   const L0Stencils st = l0_stencils(topo, F);
   const Eigen::Index m = st.vertex.rows();
   SystemMatrix sys(st, nv);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-  ldlt.analyzePattern(sys.A);
+  SparseLDLT ldlt;  // not Eigen's SimplicialLDLT: a factorisation must be cancellable
+  ldlt.analyze(sys.A);
 
   const long long steps = schedule_steps(opt.beta_0, opt.beta_max, opt.kappa, 10000);
   MatrixXdR P = P0;
@@ -213,8 +214,7 @@ L0DenoiseResult l0_denoise(const MatrixXdR& V, const MatrixX3iR& F, const L0Deno
     for (Eigen::Index r = 0; r < m; ++r) nonzero += delta.row(r).isZero(0) ? 0 : 1;
     // p-step: (I + alpha R^T R + beta D^T D) p = p* + beta D^T delta.
     sys.fill(C, alpha, beta);
-    ldlt.factorize(sys.A);
-    if (ldlt.info() != Eigen::Success)
+    if (!ldlt.factorize(sys.A, progress))
       throw Error(std::string(kWho) + ": the factorisation of the position system failed (non-finite coefficients?)");
     rhs = P0;
     for (Eigen::Index r = 0; r < m; ++r)

@@ -7,7 +7,9 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <random>
+#include <vector>
 
 #include "l0_denoising.h"
 #include "mesh_fixtures.h"
@@ -430,16 +432,30 @@ TEST(L0Denoise, CancelThrowsAndLeavesTheInput) {
   EXPECT_THROW(l0_denoise(noisy, t.F, {}, &progress), Cancelled);
   EXPECT_EQ(calls, 3);
   EXPECT_TRUE((noisy.array() == copy.array()).all());
-  // Progress is reported once per schedule step.
-  int steps = 0, last = -1;
+  // Progress advances once per schedule step (the factorisation repeats the step's percent).
+  std::vector<int> percents;
   bool increasing = true;
   Progress count([&](int pct, std::string_view) {
-    increasing = increasing && pct >= last;
-    last = pct;
-    ++steps;
+    increasing = increasing && (percents.empty() || pct >= percents.back());
+    percents.push_back(pct);
     return true;
   }, 0.0);
   const L0DenoiseResult r = l0_denoise(noisy, t.F, {}, &count);
-  EXPECT_EQ(steps, r.iterations);
   EXPECT_TRUE(increasing);
+  percents.erase(std::unique(percents.begin(), percents.end()), percents.end());
+  EXPECT_EQ(static_cast<int>(percents.size()), r.iterations);  // 100 k / 40: distinct per step
+}
+
+TEST(L0Denoise, CancelIsNoticedInsideAFactorisation) {
+  // The second callback call comes from step 0's factorisation (percent 0; step 1 reports 2 %).
+  const auto t = mf_test::torus(60, 40);
+  const MatrixXdR noisy = add_gaussian_noise(t.V, t.F, {0.2, 1});
+  std::vector<int> percents;
+  Progress progress([&](int pct, std::string_view) {
+    percents.push_back(pct);
+    return percents.size() < 2;
+  }, 0.0);
+  EXPECT_THROW(l0_denoise(noisy, t.F, {}, &progress), Cancelled);
+  ASSERT_EQ(percents.size(), 2u);
+  EXPECT_EQ(percents[1], 0);
 }

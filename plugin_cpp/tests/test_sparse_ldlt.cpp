@@ -1,0 +1,110 @@
+// SparseLDLT: the same solution as Eigen's SimplicialLDLT, refactorisation with new values,
+// a matrix that is not positive definite, and cancellation between columns.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCholesky>
+#include <random>
+#include <vector>
+
+#include "sparse_ldlt.h"
+
+using namespace mf;
+
+namespace {
+
+/// I + w L on an n x n grid with its diagonals (L the graph Laplacian with random positive edge
+/// weights): SPD, with the fill of a 2-D mesh. Both triangles stored.
+Eigen::SparseMatrix<double> grid_system(int n, double w, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [n](int i, int j) { return i * n + j; };
+  for (int i = 0; i < n * n; ++i) t.emplace_back(i, i, 1.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (auto [di, dj] : {std::pair{0, 1}, {1, 0}, {1, 1}}) {
+        if (i + di >= n || j + dj >= n) continue;
+        const int a = id(i, j), b = id(i + di, j + dj);
+        const double c = w * u(rng);
+        t.emplace_back(a, a, c);
+        t.emplace_back(b, b, c);
+        t.emplace_back(a, b, -c);
+        t.emplace_back(b, a, -c);
+      }
+  Eigen::SparseMatrix<double> A(n * n, n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
+}
+
+Eigen::MatrixXd random_rhs(Eigen::Index rows, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd B(rows, 3);
+  for (Eigen::Index i = 0; i < B.size(); ++i) B.data()[i] = g(rng);
+  return B;
+}
+
+}  // namespace
+
+TEST(SparseLDLT, SolvesLikeEigensSimplicialLDLT) {
+  for (double w : {1e-3, 1.0, 1e3}) {  // the range of beta in l0 denoising
+    const Eigen::SparseMatrix<double> A = grid_system(30, w, 1);
+    const Eigen::MatrixXd B = random_rhs(A.rows(), 2);
+    SparseLDLT ldlt;
+    ldlt.analyze(A);
+    ASSERT_TRUE(ldlt.factorize(A));
+    const Eigen::MatrixXd X = ldlt.solve(B);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> eigen(A);
+    const Eigen::MatrixXd Xe = eigen.solve(B);
+    EXPECT_LT((A * X - B).norm(), 1e-12 * B.norm() * (1 + w)) << w;
+    EXPECT_LT((X - Xe).cwiseAbs().maxCoeff(), 1e-10 * Xe.cwiseAbs().maxCoeff()) << w;
+    EXPECT_GT(ldlt.factor_nonzeros(), A.rows());  // a grid has fill
+    EXPECT_LT(ldlt.factor_nonzeros(), 20 * A.nonZeros());  // AMD keeps it moderate
+  }
+}
+
+TEST(SparseLDLT, RefactorisesNewValuesOnTheSamePattern) {
+  Eigen::SparseMatrix<double> A = grid_system(12, 1.0, 3);
+  const Eigen::MatrixXd B = random_rhs(A.rows(), 4);
+  SparseLDLT ldlt;
+  ldlt.analyze(A);
+  ASSERT_TRUE(ldlt.factorize(A));
+  const Eigen::MatrixXd X1 = ldlt.solve(B);
+  const Eigen::SparseMatrix<double> A2 = grid_system(12, 50.0, 5);  // same pattern, other values
+  ASSERT_TRUE(ldlt.factorize(A2));
+  EXPECT_LT((A2 * ldlt.solve(B) - B).norm(), 1e-11 * B.norm() * 50);
+  ASSERT_TRUE(ldlt.factorize(A));  // and back: the same bits as the first time
+  EXPECT_TRUE((ldlt.solve(B).array() == X1.array()).all());
+}
+
+TEST(SparseLDLT, ReportsAMatrixThatIsNotPositiveDefinite) {
+  Eigen::SparseMatrix<double> A = grid_system(8, 1.0, 6);
+  SparseLDLT ldlt;
+  ldlt.analyze(A);
+  Eigen::SparseMatrix<double> bad = A;
+  bad.coeffRef(10, 10) = -100.0;
+  EXPECT_FALSE(ldlt.factorize(bad));
+  Eigen::SparseMatrix<double> nan = A;
+  nan.coeffRef(3, 3) = std::nan("");
+  EXPECT_FALSE(ldlt.factorize(nan));
+  ASSERT_TRUE(ldlt.factorize(A));  // a failed call leaves nothing behind
+  const Eigen::MatrixXd B = random_rhs(A.rows(), 7);
+  EXPECT_LT((A * ldlt.solve(B) - B).norm(), 1e-12 * B.norm());
+  Eigen::SparseMatrix<double> other = grid_system(9, 1.0, 6);
+  EXPECT_THROW(ldlt.factorize(other), std::invalid_argument);
+}
+
+TEST(SparseLDLT, StopsBetweenColumnsWhenCancelled) {
+  const Eigen::SparseMatrix<double> A = grid_system(40, 1.0, 8);  // 1600 columns
+  SparseLDLT ldlt;
+  ldlt.analyze(A);
+  int calls = 0;
+  Progress stop([&](int, std::string_view) { return ++calls < 5; }, 0.0);
+  EXPECT_THROW(ldlt.factorize(A, &stop), Cancelled);
+  EXPECT_EQ(calls, 5);  // the fifth tick, long before the 1600th column
+  Progress go([&](int, std::string_view) { return true; }, 0.0);
+  ASSERT_TRUE(ldlt.factorize(A, &go));  // a cancelled factorisation leaves nothing behind
+  const Eigen::MatrixXd B = random_rhs(A.rows(), 9);
+  EXPECT_LT((A * ldlt.solve(B) - B).norm(), 1e-12 * B.norm());
+}
