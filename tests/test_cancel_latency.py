@@ -53,14 +53,8 @@ def test_octree_stops_quickly(dragon):
     check(lambda progress: mf.octree(dragon, levels=8, progress=progress), dragon)
 
 
-@pytest.mark.parametrize("method", [m for m in METHODS if m != "l0"])
+@pytest.mark.parametrize("method", list(METHODS))
 def test_denoise_stops_quickly(rabbit, method):
+    """l0 included: its factorisations tick the progress every 16 columns (sparse_ldlt.h)."""
     V, F = rabbit
     check(lambda progress: mf.denoise(V, F, method, progress=progress), V, F)
-
-
-def test_l0_stops_within_one_factorisation(rabbit):
-    """Known miss of the 0.2 s target: each of l0's 40 steps factorises a sparse #V x #V system
-    (Eigen's SimplicialLDLT, which cannot be interrupted), 0.1 to 0.3 s on this 74k-face mesh."""
-    V, F = rabbit
-    check(lambda progress: mf.denoise(V, F, "l0", progress=progress), V, F, limit=0.5)

@@ -176,7 +176,13 @@ double l0_auto_lambda(const MatrixXdR& V, const MatrixX3iR& F) { return 0.02 * m
 
 L0DenoiseResult l0_denoise(const MatrixXdR& V, const MatrixX3iR& F, const L0DenoiseOptions& opt, Progress* progress) {
   opt.validate();
+  // The set-up takes a few tenths of a second on large meshes: a tick after each part of it.
+  auto tick = [progress] {
+    if (progress) progress->report(0, kWho);
+  };
+  tick();
   const MeshTopology topo = mesh_topology(V, F, kWho);
+  tick();
   const int nt = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   const int nv = topo.num_vertices;
 
@@ -188,8 +194,10 @@ L0DenoiseResult l0_denoise(const MatrixXdR& V, const MatrixX3iR& F, const L0Deno
   res.alpha_0 = !opt.regularize ? 0.0 : (opt.alpha_0 > 0 ? opt.alpha_0 : 0.1 * res.mean_dihedral);
 
   const L0Stencils st = l0_stencils(topo, F);
+  tick();
   const Eigen::Index m = st.vertex.rows();
   SystemMatrix sys(st, nv);
+  tick();
   SparseLDLT ldlt;  // not Eigen's SimplicialLDLT: a factorisation must be cancellable
   ldlt.analyze(sys.A);
 

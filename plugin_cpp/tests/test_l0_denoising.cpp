@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -447,15 +448,22 @@ TEST(L0Denoise, CancelThrowsAndLeavesTheInput) {
 }
 
 TEST(L0Denoise, CancelIsNoticedInsideAFactorisation) {
-  // The second callback call comes from step 0's factorisation (percent 0; step 1 reports 2 %).
+  // Every step calls the callback at least once per 16 columns of its factorisation (on top of
+  // the step's own report), so a stop in the middle of a step ends it there.
   const auto t = mf_test::torus(60, 40);
   const MatrixXdR noisy = add_gaussian_noise(t.V, t.F, {0.2, 1});
-  std::vector<int> percents;
-  Progress progress([&](int pct, std::string_view) {
-    percents.push_back(pct);
-    return percents.size() < 2;
+  std::map<int, int> calls;  // percent -> calls
+  Progress count([&](int pct, std::string_view) { return ++calls[pct] > 0; }, 0.0);
+  const L0DenoiseResult r = l0_denoise(noisy, t.F, {}, &count);
+  ASSERT_EQ(static_cast<int>(calls.size()), r.iterations);
+  for (auto [pct, n] : calls) EXPECT_GE(n, t.V.rows() / 16) << pct;
+  // Stop at the tenth call of step 1 (2 %): the run stops inside step 1.
+  int in_step1 = 0, last = -1;
+  Progress stop([&](int pct, std::string_view) {
+    last = pct;
+    return !(pct == 2 && ++in_step1 == 10);
   }, 0.0);
-  EXPECT_THROW(l0_denoise(noisy, t.F, {}, &progress), Cancelled);
-  ASSERT_EQ(percents.size(), 2u);
-  EXPECT_EQ(percents[1], 0);
+  EXPECT_THROW(l0_denoise(noisy, t.F, {}, &stop), Cancelled);
+  EXPECT_EQ(last, 2);
+  EXPECT_EQ(in_step1, 10);
 }
