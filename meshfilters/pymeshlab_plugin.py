@@ -73,14 +73,20 @@ def load(*, fallback: bool = True, force_numpy: bool = False) -> str:
 
 
 def _healing(bound):
-    """The plugin's filter, plus a workaround for pymeshlab 2025.7: after a plugin filter raised,
-    pymeshlab keeps a pointer to that MeshSet's log, and once the MeshSet is freed the next
-    logging call (e.g. save_current_mesh) crashes the process. Any successful filter call resets
-    it, so a failed call is followed by a tiny one before the error is re-raised."""
+    """The plugin's filter, with its keyword values checked against the declared parameter types
+    first (pymeshlab's own conversion fails with "Unable to cast Python instance of type ...",
+    which names neither the parameter nor the expected type), plus a workaround for pymeshlab
+    2025.7: after a plugin filter raised, pymeshlab keeps a pointer to that MeshSet's log, and
+    once the MeshSet is freed the next logging call (e.g. save_current_mesh) crashes the
+    process. Any successful filter call resets it, so a failed call is followed by a tiny one
+    before the error is re-raised."""
     import functools
+
+    name = bound.__name__
 
     @functools.wraps(bound)
     def call(ms, *args, **kwargs):
+        kwargs = checked_values(name, kwargs)
         try:
             return bound(ms, *args, **kwargs)
         except Exception:
@@ -88,6 +94,53 @@ def _healing(bound):
             raise
 
     return call
+
+
+_EXPECTED = {"bool": "a bool", "int": "an integer", "mesh": "an integer (a layer id)",
+             "enum": "a choice name (str) or its index (int)", "float": "a number (int or float)",
+             "length": "a number, or pymeshlab.PercentageValue / PureValue"}
+
+
+def checked_values(name: str, values: dict) -> dict:
+    """The keyword values of filter `name` as pymeshlab can take them, or TypeError / ValueError
+    naming the parameter, the type given and the type expected (declared in _params).
+
+    Integral floats for integer parameters become ints (as through the numpy API); unknown
+    names and declared ranges are left to the filter, whose messages name them."""
+    spec = _params.spec(name)
+    out = dict(values)
+    for key, value in values.items():
+        try:
+            p = spec.param(key)
+        except KeyError:
+            continue
+        want = _EXPECTED.get(p.type, p.python_type)
+        integer = p.type in ("int", "mesh", "enum")
+        if integer and isinstance(value, (float, np.floating)) and not isinstance(value, (bool, np.bool_)):
+            if not (np.isfinite(value) and float(value).is_integer()):
+                raise ValueError(f"{name}: parameter {key!r} must be {want}, got {value!r}")
+            value = out[key] = int(value)
+        if not _acceptable(p.type, value):
+            raise TypeError(f"{name}: parameter {key!r} must be {want}, got {type(value).__name__} {value!r:.60}")
+        if integer and not isinstance(value, str) and not -2**31 <= int(value) < 2**31:
+            raise ValueError(f"{name}: parameter {key!r} must be {want} within [{p.min:g}, {p.max:g}], got {value}")
+    return out
+
+
+def _acceptable(kind: str, value) -> bool:
+    if kind == "bool":
+        return isinstance(value, (bool, np.bool_, int, np.integer))
+    if isinstance(value, (bool, np.bool_)):
+        return False  # a bool for a number is a mistake (the numpy API refuses it too)
+    if kind in ("int", "mesh"):
+        return isinstance(value, (int, np.integer))
+    if kind == "enum":
+        return isinstance(value, (int, np.integer, str))
+    if kind == "length" and type(value).__module__.startswith("pymeshlab"):
+        return True  # PercentageValue, PureValue, AbsoluteValue
+    if kind in ("float", "length"):
+        return isinstance(value, (int, float, np.integer, np.floating))
+    return True  # a type declared later: pymeshlab's own conversion
 
 
 def _reset_pymeshlab_log() -> None:

@@ -7,16 +7,20 @@ A call passes when it
     normals; error metrics finite or the documented -1 sentinel, in their ranges), did not
     modify its input, and - when the input is another case's times 2^k - gives that case's
     output times 2^k (the documented scale invariance), or
-  * raised an exception of an expected type (ValueError / RuntimeError through numpy,
-    pymeshlab's exception or RuntimeError through pymeshlab) whose message names one of the
-    case's facts (fuzz_cases.facts) or a parameter, is not a bare C++ what(), and left the
-    input (numpy arrays, or the MeshSet's layers, vertices and faces) as it was.
+  * raised an exception of an expected type (ValueError / RuntimeError through numpy;
+    pymeshlab's exception, RuntimeError, or the shim's TypeError / ValueError through pymeshlab)
+    whose message names one of the case's facts (fuzz_cases.facts) or a parameter, is not a
+    bare C++ what(), and left the input (numpy arrays, or the MeshSet's layers, vertices and
+    faces) as it was.
 Known findings (KNOWN) are failures already reported to the lead; they are counted, not failed.
 """
 from __future__ import annotations
 
 import math
+import os
+import pickle
 import re
+import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -65,14 +69,9 @@ class Known:
 
 
 #: Failures found by the fuzzer and not fixed (tests/test_fuzz.py keeps one reproducer of each as
-#: an xfail(strict=True) regression test). The nine others it found are fixed; their reproducers
+#: an xfail(strict=True) regression test). The ten it found so far are fixed; their reproducers
 #: are ordinary regression tests now.
-KNOWN: list[Known] = [
-    Known("pymeshlab-type", "a parameter of the wrong Python type (str for a float, float for an int, None, "
-          "a list) raises pybind11's RuntimeError 'Unable to cast Python instance of type <class ...> to C++ "
-          "type '?'', which does not name the parameter (pymeshlab's own conversion, before the plugin runs)",
-          "pymeshlab", r"Unable to cast Python instance of type"),
-]
+KNOWN: list[Known] = []
 
 
 def _known(case: Case, v: Verdict) -> str:
@@ -115,6 +114,8 @@ def _judge(case: Case, raw: Raw) -> Verdict:
         problems.append(f"result could not be checked: {type(e).__name__}: {e}")
     if not problems and case.door == "numpy" and case.scale_pow2 is not None:
         problems += _check_scale(case, raw.result)
+    if not problems and case.door == "numpy" and threads_sampled(case):
+        problems += _check_threads(case)
     return Verdict("fail" if problems else "ok", problems=problems)
 
 
@@ -128,7 +129,8 @@ def _judge_error(case: Case, raw: Raw, fs) -> Verdict:
     if case.door == "numpy":
         expected = (ValueError, RuntimeError) + ((KeyError,) if case.progress == "raise" else ())
     else:
-        expected = pymeshlab_exceptions() + (RuntimeError,)
+        # TypeError / ValueError: meshfilters.pymeshlab_plugin's check of the parameter types
+        expected = pymeshlab_exceptions() + (RuntimeError, TypeError, ValueError)
     if not isinstance(e, expected):
         problems.append(f"unexpected exception type {type(e).__module__}.{type(e).__name__}")
     for pat in UNCLEAR:
@@ -344,6 +346,40 @@ def _check_scale(case: Case, r) -> list[str]:
                 out.append(f"{what}: {key} = {x}, unscaled {r0[key]}")
         return out
     return []
+
+
+#: One successful numpy case in this many is run again with threads=1 and threads=2, which must
+#: give the same bits (the core's determinism promise); MF_FUZZ_THREADS_EVERY=1 checks them all.
+THREADS_EVERY = int(os.environ.get("MF_FUZZ_THREADS_EVERY", "8"))
+
+
+def threads_sampled(case: Case) -> bool:
+    """A fixed fraction of the cases, chosen by their content (the same cases in every run)."""
+    return zlib.crc32(pickle.dumps((case.filter, case.params, case.how, fingerprint(case.points)))) % THREADS_EVERY == 0
+
+
+def _result_bits(r):
+    """Everything a result says except its timings, bit for bit."""
+    if isinstance(r, dict):
+        return fingerprint([(k, v) for k, v in sorted(r.items()) if "second" not in k])
+    if hasattr(r, "__dataclass_fields__"):
+        return fingerprint([(k, getattr(r, k)) for k in r.__dataclass_fields__ if "second" not in k])
+    return fingerprint(r)
+
+
+def _check_threads(case: Case) -> list[str]:
+    from fuzz_doors import numpy_entry_takes_threads
+
+    if not numpy_entry_takes_threads(case):
+        return []
+    fn, args, kwargs = numpy_call(case)
+    bits = []
+    for t in (1, 2):
+        try:
+            bits.append(_result_bits(fn(*args, **dict(kwargs, threads=t))))
+        except Exception as e:
+            return [f"threads={t} fails where the case succeeded: {type(e).__name__}: {e}"]
+    return [] if bits[0] == bits[1] else ["threads=1 and threads=2 give different results (not bit-identical)"]
 
 
 # -------------------------------------------------------------------- pymeshlab invariants
