@@ -202,6 +202,14 @@ def _palette_expression(channel: int, label: str) -> str:
     return "+".join(f"{int(pal[i, channel])}*({index}=={i})" for i in range(n) if pal[i, channel]) or "0"
 
 
+def _set_labels(ms, mesh, labels, name: str) -> None:
+    """The plugin's labelling of the (current) input layer: the vertex attribute `name` and the
+    vertex quality. pymeshlab cannot set the quality of a mesh in place; MeshLab's per-vertex
+    scalar function can, from the attribute (the labels are small integers: exact)."""
+    mesh.add_vertex_custom_scalar_attribute(labels, name)
+    ms.compute_scalar_by_function_per_vertex(q=name)
+
+
 def _cut_pursuit(self, **kwargs):
     import pymeshlab
 
@@ -217,7 +225,7 @@ def _cut_pursuit(self, **kwargs):
     except ValueError as e:
         raise _fallback_error(name, e) from None
     labels = r.labels.astype(np.float64)
-    m.add_vertex_custom_scalar_attribute(labels, "cut_pursuit_label")
+    _set_labels(self, m, labels, "cut_pursuit_label")
     if params.get("color_by_component", False):
         # pymeshlab cannot set the colours of a mesh in place; MeshLab's colour function can,
         # from the label attribute just added, with the palette as an expression.
@@ -243,7 +251,7 @@ def _octree(self, **kwargs):
         r = octree(m.vertex_matrix(), **{k: _plain(v) for k, v in kwargs.items()})
     except ValueError as e:
         raise _fallback_error(name, e) from None
-    m.add_vertex_custom_scalar_attribute(r.labels.astype(np.float64), "octree_label")
+    _set_labels(self, m, r.labels.astype(np.float64), "octree_label")
     out = pymeshlab.Mesh(vertex_matrix=r.points)
     self.add_mesh(out, _layer_label(self, m, "octree"), set_as_current=True)
     return {"points": int(len(m.vertex_matrix())), "components": int(len(r.points)),

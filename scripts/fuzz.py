@@ -37,6 +37,7 @@ sys.path.insert(0, str(REPO / "tests"))
 
 import fuzz_cases  # noqa: E402
 from fuzz_child import Child  # noqa: E402
+import fuzz_oracle  # noqa: E402
 from fuzz_oracle import KNOWN  # noqa: E402
 
 
@@ -146,7 +147,7 @@ def main(argv=None) -> int:
                       file=sys.stderr, flush=True)
                 jobs.append((fam, name, door, cases))
 
-    tallies = {(name, door): Tally() for _, name, door, _ in jobs}
+    tallies = collections.defaultdict(Tally)  # (filter, door label) -> Tally
     failures: dict = {}  # signature -> (count, case, verdict)
     examples: dict = {}  # known finding -> its smallest case (case, verdict, filter, door)
     lock = threading.Lock()
@@ -157,6 +158,7 @@ def main(argv=None) -> int:
         with Child() as child:
             for i in range(index, len(work), args.workers):
                 name, door, case = work[i]
+                door = door_label(door, case)
                 v = child.run(case, timeout=args.timeout * fuzz_cases.timeout_factor(case))
                 plugin.setdefault("mode", child.plugin)
                 with lock:
@@ -192,6 +194,13 @@ def main(argv=None) -> int:
     return 1 if failures else 0
 
 
+FALLBACK = "pymeshlab, numpy fallback"
+
+
+def door_label(door: str, case) -> str:
+    return FALLBACK if case.fallback else door
+
+
 def report(args, jobs, tallies, failures, examples, wall, plugin) -> str:
     cmd = "python -P scripts/fuzz.py " + " ".join(sys.argv[1:])
     L = ["# Fuzzing every filter through both front doors", "",
@@ -202,9 +211,12 @@ def report(args, jobs, tallies, failures, examples, wall, plugin) -> str:
          "vertices, components, boundaries, meshes to point filters and clouds to mesh filters; parameters at",
          "and past their bounds, NaN, wrong types, unknown names; odd threads and progress callbacks), each run",
          "in a child process and judged by `tests/fuzz_oracle.py`: the process survives, and the call succeeds",
-         "with finite output that passes the filter's invariants (and scale invariance under 2^k scaling), or",
+         "with finite output that passes the filter's invariants (and scale invariance under 2^k scaling; and,",
+         f"for one successful numpy case in {fuzz_oracle.THREADS_EVERY}, the same bits with threads=1 and threads=2), or",
          "raises an expected exception whose message names the problem and leaves the input (arrays, MeshSet",
-         "layers, vertices, faces) unchanged.", "",
+         "layers, vertices, faces) unchanged. A third of the pymeshlab cases of the filters that have one run",
+         "`meshfilters.pymeshlab_plugin`'s numpy fallback (used when the plugin cannot be loaded) instead of",
+         "the plugin: rows \"pymeshlab, numpy fallback\".", "",
          f"- command: `{cmd}`",
          f"- date: {datetime.datetime.now().astimezone().strftime('%Y-%m-%d %H:%M %Z')}",
          f"- machine: {machine()}",
@@ -213,7 +225,10 @@ def report(args, jobs, tallies, failures, examples, wall, plugin) -> str:
          f"(x12 with large iteration counts)",
          ""]
     for fam in args.families:
-        rows = [(name, door) for f, name, door, _ in jobs if f == fam]
+        rows = []
+        for f, name, door, _ in jobs:
+            if f == fam:
+                rows += [(name, door)] + ([(name, FALLBACK)] if door == "pymeshlab" and (name, FALLBACK) in tallies else [])
         total = sum(sum(tallies[r].status.values()) for r in rows)
         L += [f"## {fam} ({total} cases)", "",
               "| filter | door | cases | ok | clean errors | errors by kind | known findings | failures | crashes | hangs | skipped |",
@@ -231,6 +246,8 @@ def report(args, jobs, tallies, failures, examples, wall, plugin) -> str:
           "Reported to the lead, not fixed by the fuzzing branch; each has an `xfail(strict=True)` regression case",
           "in `tests/test_fuzz.py` (`REGRESSIONS`).", "",
           "| id | cases | finding |", "|---|---:|---|"]
+    if not KNOWN:
+        L[-2:] = ["None is open: every finding so far is fixed and its reproducer is an ordinary regression case."]
     counts = collections.Counter()
     for t in tallies.values():
         counts.update(t.known)
@@ -256,7 +273,8 @@ def report(args, jobs, tallies, failures, examples, wall, plugin) -> str:
           "- pymeshlab hands float parameters over as 32-bit floats: values below about 1e-38 arrive as 0 (that is how",
           "  `tiny-coordinates-hang` was first hit through pymeshlab, with alpha = 1.9e-142), values near a bound may",
           "  land inside or outside it; the fuzzer accepts either outcome for those.",
-          "- pymeshlab's own bool conversion takes any number, None and complex (NaN and 1j are True), and its enum",
+          "- pymeshlab's own bool conversion takes any number, None and complex (NaN and 1j are True); for the",
+          "  meshfilters filters `pymeshlab_plugin` checks the types first and takes only bools and integers. Its enum",
           "  message gives the number of choices as an exclusive bound (`Enum 2 not valid. Must be a value between 0",
           "  and 2` for two choices).",
           "- Isolated vertices come back through the normalisation (v - c) / h * h + c with an ulp of drift",

@@ -1,7 +1,8 @@
 """Odd and broken inputs for every declared filter, as hypothesis strategies (issue 7: fuzzing).
 
 A `Case` is one call of one filter through one front door ("numpy": the meshfilters numpy API,
-"pymeshlab": a MeshSet with the plugin): the input (points, faces, a reference mesh for the
+"pymeshlab": a MeshSet with the plugin, or with `fallback` the numpy fallback that
+meshfilters.pymeshlab_plugin binds when the plugin cannot be loaded): the input (points, faces, a reference mesh for the
 compute filters, a pymeshlab layer set-up), the keyword parameters and, for the numpy door,
 threads and a progress callback. Everything in a Case is plain data (picklable), so a child
 process can run it (fuzz_child.py) and a failing one can be printed as a script (`reproducer`).
@@ -63,6 +64,7 @@ class Case:
     threads: object = "default"          # numpy door: threads=..., "default" = not passed
     progress: str = "none"               # numpy door: fuzz_doors._progress (none, continue, cancel, ...)
     setup: str = "layer"                 # pymeshlab: layer | no_mesh | extra_layer_before
+    fallback: bool = False               # pymeshlab: the numpy fallback of pymeshlab_plugin, not the plugin
     scale_pow2: int | None = None        # the input is another case's input times 2**scale_pow2
     notes: tuple = ()                    # facts of the containers that `facts` cannot measure
     how: str = ""                        # how the input was made (for reports)
@@ -918,6 +920,9 @@ def cases(draw, filter_name: str, door: str):
         how += f"; reference: {rhow}"
     if door == "pymeshlab" and setup == "layer":
         setup = draw(st.sampled_from(["layer"] * 6 + ["extra_layer_before"]))
+    # A third of the pymeshlab cases of a filter with a numpy fallback (the MeshSet methods bound
+    # when the plugin cannot be loaded) run that fallback instead of the plugin.
+    fallback = door == "pymeshlab" and filter_name in fallback_filters() and draw(st.sampled_from([False, False, True]))
     params = draw(parameters(filter_name, door, bad))
     if door == "pymeshlab" and mesh_param is not None and "param" not in bad:
         params[mesh_param.name] = _reference_id(Case(filter_name, door, None, setup=setup))
@@ -935,9 +940,17 @@ def cases(draw, filter_name: str, door: str):
             odd = ["cancel", "raise", "bad_return", "numpy_bool"] if "progress" in bad else []
             progress = draw(st.sampled_from(["none"] * 4 + ["continue", "bar"] + odd * 2))
     case = Case(filter=filter_name, door=door, points=V, faces=F, reference=reference, params=params,
-                threads=threads, progress=progress, setup=setup, scale_pow2=k, notes=tuple(notes), how=how)
+                threads=threads, progress=progress, setup=setup, fallback=fallback, scale_pow2=k, notes=tuple(notes),
+                how=how + (" [numpy fallback]" if fallback else ""))
     case.notes = case.notes + _call_notes(case)
     return case
+
+
+def fallback_filters() -> set:
+    """Filters that meshfilters.pymeshlab_plugin can run through numpy when the plugin is missing."""
+    from meshfilters import pymeshlab_plugin
+
+    return set(pymeshlab_plugin._FALLBACKS)
 
 
 def _call_notes(case: Case) -> tuple:
@@ -1057,7 +1070,8 @@ def reproducer(case: Case) -> str:
             head.append(f"V_ref, F_ref = {_py(case.reference[0])}, {_py(case.reference[1])}")
         head.append(numpy_call_source(case))
     else:
-        head += ["import pymeshlab", "from meshfilters import pymeshlab_plugin",
-                 "pymeshlab_plugin.load(fallback=False)"]
+        load = "pymeshlab_plugin.load(force_numpy=True)  # the numpy fallback" if case.fallback else \
+            "pymeshlab_plugin.load(fallback=False)"
+        head += ["import pymeshlab", "from meshfilters import pymeshlab_plugin", load]
         head += pymeshlab_setup_source(case)
     return "\n".join(head) + "\n"

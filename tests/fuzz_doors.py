@@ -11,6 +11,7 @@ the result or the exception, and fingerprints of the input before and after the 
 """
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 
@@ -140,6 +141,12 @@ def numpy_call(case: Case, points=None, reference=None):
     return fn, args, kwargs
 
 
+def numpy_entry_takes_threads(case: Case) -> bool:
+    import inspect
+
+    return "threads" in inspect.signature(numpy_entry(case.filter).function).parameters
+
+
 def run_numpy(case: Case) -> Raw:
     fn, args, kwargs = numpy_call(case)
     before = fingerprint(args)
@@ -256,9 +263,15 @@ def run_pymeshlab(case: Case) -> Raw:
         raw.setup_error = f"{type(e).__name__}: {e}"
         return raw
     raw.before = snapshot(ms)
+    if case.fallback:
+        from meshfilters import pymeshlab_plugin
+
+        call = functools.partial(pymeshlab_plugin._FALLBACKS[case.filter], ms)
+    else:
+        call = getattr(ms, case.filter)
     t = time.perf_counter()
     try:
-        raw.result = getattr(ms, case.filter)(**case.params)
+        raw.result = call(**case.params)
     except Exception as e:
         raw.error = e
     raw.seconds = time.perf_counter() - t

@@ -66,19 +66,27 @@ class Known:
     door: str | None         # None: both
     pattern: str             # regex on "<status>: <exception type>: <message> | <problems>"
     needs: tuple = ()        # facts the case must have (fuzz_cases.facts names)
+    params: tuple = ()       # parameters the case must set
 
 
 #: Failures found by the fuzzer and not fixed (tests/test_fuzz.py keeps one reproducer of each as
-#: an xfail(strict=True) regression test). The ten it found so far are fixed; their reproducers
+#: an xfail(strict=True) regression test). The ten others it found are fixed; their reproducers
 #: are ordinary regression tests now.
-KNOWN: list[Known] = []
+KNOWN: list[Known] = [
+    Known("target-search-slow", "Cut Pursuit with target_points and a reduced problem other than mean "
+          "(reduced = l2 / l1 / tv) on ~100 points in a few well-separated clusters can take 5 to 20 s CPU: "
+          "the search scales beta with alpha, the count jumps (e.g. from 4 to 55 parts) so the bisection runs "
+          "to its precision (~36 solves), and each solve at alpha = beta ~ 1e-8 takes a fraction of a second; "
+          "the fuzzer's per-case timeout calls it a hang", None, r"^hang: ", params=("target_points", "reduced")),
+]
 
 
 def _known(case: Case, v: Verdict) -> str:
     text = f"{v.status}: {v.exc}: {v.message} | " + " | ".join(v.problems)
     have = {f.name for f in facts(case)}
     for k in KNOWN:
-        if (k.door is None or k.door == case.door) and set(k.needs) <= have and re.search(k.pattern, text, re.S):
+        if (k.door is None or k.door == case.door) and set(k.needs) <= have and set(k.params) <= set(case.params) \
+                and re.search(k.pattern, text, re.S):
             return k.id
     return ""
 
@@ -410,6 +418,9 @@ def _check_pymeshlab(case: Case, raw: Raw) -> list[str]:
         q = a["layers"][cur]["quality"]
         if q is None or len(q) != n or not np.array_equal(q, np.round(q)) or (n and (q.min() < 0 or q.max() >= C)):
             out.append("the input layer's labels (vertex quality) are not integers in [0, #parts)")
+        elif len(np.unique(q)) != C:  # every part has a point
+            out.append(f"the input layer's vertex quality takes {len(np.unique(q))} values for {C} parts "
+                       "(it should be the labels)")
         if not np.array_equal(a["layers"][cur]["V"], inp["V"]) or not np.array_equal(a["layers"][cur]["F"], inp["F"]):
             out.append("a generate filter moved the input vertices or changed its faces")
         others = {i: l for i, l in b["layers"].items() if i != cur}

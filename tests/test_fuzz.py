@@ -1,9 +1,11 @@
 """Property-based fuzzing of every declared filter through both front doors (issue 7).
 
 Every filter of meshfilters._params is fuzzed through the numpy API and through pymeshlab with
-the plugin: hypothesis draws odd and broken inputs and parameters (fuzz_cases.py), a child
+the plugin (a third of the pymeshlab cases of a filter that has a numpy fallback in
+meshfilters.pymeshlab_plugin run that fallback instead): hypothesis draws odd and broken inputs and parameters (fuzz_cases.py), a child
 process runs each case (fuzz_child.py) and the oracle (fuzz_oracle.py) judges it: the process
 survives, and the call either succeeds with finite output that passes the filter's invariants
+(for one numpy case in fuzz_oracle.THREADS_EVERY also the same bits with 1 and 2 threads)
 or raises an expected exception whose message names the problem, leaving its input (the arrays,
 or the MeshSet's layers, vertices and faces) as it was.
 
@@ -119,6 +121,18 @@ def test_fuzz(child, name, door):
     prop()
 
 
+def test_the_oracle_compares_one_and_two_threads(monkeypatch):
+    """The determinism check passes the real core and catches a result that depends on threads."""
+    import fuzz_oracle
+
+    case = Case(WHO, "numpy", _V, _F)
+    assert fuzz_oracle._check_threads(case) == []
+    monkeypatch.setattr(fuzz_oracle, "numpy_call", lambda c: (lambda *a, threads, **k: {"x": float(threads)}, (), {}))
+    assert fuzz_oracle._check_threads(case) == ["threads=1 and threads=2 give different results (not bit-identical)"]
+    fraction = np.mean([fuzz_oracle.threads_sampled(Case(CP, "numpy", _P + i)) for i in range(800)])
+    assert abs(fraction - 1 / fuzz_oracle.THREADS_EVERY) < 0.05, fraction
+
+
 # ------------------------------------------------------------------------- regression cases
 
 CP, OCT = "generate_cut_pursuit_sparsification", "generate_octree_sparsification"
@@ -129,6 +143,13 @@ _rng = np.random.default_rng(7)
 _P = np.round(_rng.normal(size=(12, 3)), 2)  # short numbers: short reproducers
 _V, _F = _grid(3, 3)
 _V[:, 2] = np.round(0.05 * _rng.normal(size=len(_V)), 3)
+
+
+def _clusters(seed, n=103):
+    """n points around three centres 10 apart (the fuzzer's "clusters" shape)."""
+    rng = np.random.default_rng(seed)
+    c = rng.normal(scale=10, size=(3, 3))
+    return np.round(c[rng.integers(3, size=n)] + rng.normal(scale=0.1, size=(n, 3)), 2)
 
 
 def _nan(V):
@@ -206,6 +227,8 @@ REGRESSIONS = [
     ("pymeshlab-float-for-int", Case(CP, "pymeshlab", _P, params={"k": 2.5}), None),
     ("pymeshlab-none-for-bool", Case(WHO, "pymeshlab", _V, _F, params={"dynamic_weights": None}), None),
     ("pymeshlab-int-beyond-c-int", Case(OCT, "pymeshlab", _P, params={"levels": 2**40}), None),
+    ("target-search-slow", Case(CP, "numpy", _clusters(4), params={"k": 54, "target_points": 30, "reduced": "tv"},
+                                threads=1), "target-search-slow"),
     ("complex-points", Case(CP, "numpy", _P + 1j, notes=("points_complex",)), None),
     ("cut-pursuit-energy-length", Case(CP, "numpy", np.outer(_rng.normal(size=18), _rng.normal(size=3)),
                                        params={"regularization": "l2", "k": 1}), None),

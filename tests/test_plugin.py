@@ -132,6 +132,10 @@ def test_numpy_fallback_gives_the_same_result(plugin, bunny):
                                   ms.mesh(0).vertex_custom_scalar_attribute_array("cut_pursuit_label"))
     np.testing.assert_array_equal(ms2.current_mesh().vertex_custom_scalar_attribute_array("source_index"),
                                   ms.current_mesh().vertex_custom_scalar_attribute_array("source_index"))
+    # the labels are the input layer's vertex quality too, as with the plugin (found by fuzzing
+    # the fallback: it left the quality at 0)
+    np.testing.assert_array_equal(ms2.mesh(0).vertex_scalar_array(), ms.mesh(0).vertex_scalar_array())
+    assert len(np.unique(ms2.mesh(0).vertex_scalar_array())) == info["components"]
 
 
 def test_target_count_and_representatives_through_the_plugin(plugin, bunny):
