@@ -143,7 +143,12 @@ double mean_edge_length(const MatrixXdR& V, const MatrixX3iR& F) {
 
 int coordinate_rescale_exponent(const MatrixXdR& V) {
   if (V.size() == 0 || !V.allFinite()) return 0;
-  return rescale_exponent(V.cwiseAbs().maxCoeff(), (V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff());
+  const double max_abs = V.cwiseAbs().maxCoeff();
+  const double extent = (V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff();
+  // Equal points have no extent to scale by, but their sums overflow far from 0 (103 equal
+  // points at 1e308 had a NaN mean): scale them by |x| / 2 instead, so that 2^e <= |x| and a
+  // length of 1 in the rescaled frame (the fallback scale of equal points) maps back finite.
+  return rescale_exponent(max_abs, extent == 0 && max_abs >= 1e100 ? 0.5 * max_abs : extent);
 }
 
 MatrixXdR times_pow2(const MatrixXdR& X, int e) {
