@@ -85,7 +85,12 @@ DenoisingError denoising_error(const MatrixXdR& V, const MatrixX3iR& F, const Ma
   }
   DenoisingError e;
   e.ev2 = ev2(V, F, Vref, Fref);
-  e.ev2_relative = e.ev2 / mean_edge_length(Vref, Fref);
+  // The reference's length on its own rescaling: the joint one above cannot help when the two
+  // meshes are far apart in size (a reference 1e-300 times the mesh: its squared edge lengths
+  // underflow and the mean edge length fell back to 1).
+  const int er = coordinate_rescale_exponent(Vref);
+  e.ev2_relative = e.ev2 / (er ? std::ldexp(mean_edge_length(times_pow2(Vref, -er), Fref), er)
+                               : mean_edge_length(Vref, Fref));
   // Same faces (indices valid in both, checked above): isolated vertices do not matter.
   if (F.rows() == Fref.rows() && F == Fref) {
     const Field3 N = face_normals(V, F), Nref = face_normals(Vref, F);
