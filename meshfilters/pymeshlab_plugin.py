@@ -73,14 +73,20 @@ def load(*, fallback: bool = True, force_numpy: bool = False) -> str:
 
 
 def _healing(bound):
-    """The plugin's filter, plus a workaround for pymeshlab 2025.7: after a plugin filter raised,
-    pymeshlab keeps a pointer to that MeshSet's log, and once the MeshSet is freed the next
-    logging call (e.g. save_current_mesh) crashes the process. Any successful filter call resets
-    it, so a failed call is followed by a tiny one before the error is re-raised."""
+    """The plugin's filter, with its keyword values checked against the declared parameter types
+    first (pymeshlab's own conversion fails with "Unable to cast Python instance of type ...",
+    which names neither the parameter nor the expected type), plus a workaround for pymeshlab
+    2025.7: after a plugin filter raised, pymeshlab keeps a pointer to that MeshSet's log, and
+    once the MeshSet is freed the next logging call (e.g. save_current_mesh) crashes the
+    process. Any successful filter call resets it, so a failed call is followed by a tiny one
+    before the error is re-raised."""
     import functools
+
+    name = bound.__name__
 
     @functools.wraps(bound)
     def call(ms, *args, **kwargs):
+        kwargs = checked_values(name, kwargs)
         try:
             return bound(ms, *args, **kwargs)
         except Exception:
@@ -88,6 +94,53 @@ def _healing(bound):
             raise
 
     return call
+
+
+_EXPECTED = {"bool": "a bool", "int": "an integer", "mesh": "an integer (a layer id)",
+             "enum": "a choice name (str) or its index (int)", "float": "a number (int or float)",
+             "length": "a number, or pymeshlab.PercentageValue / PureValue"}
+
+
+def checked_values(name: str, values: dict) -> dict:
+    """The keyword values of filter `name` as pymeshlab can take them, or TypeError / ValueError
+    naming the parameter, the type given and the type expected (declared in _params).
+
+    Integral floats for integer parameters become ints (as through the numpy API); unknown
+    names and declared ranges are left to the filter, whose messages name them."""
+    spec = _params.spec(name)
+    out = dict(values)
+    for key, value in values.items():
+        try:
+            p = spec.param(key)
+        except KeyError:
+            continue
+        want = _EXPECTED.get(p.type, p.python_type)
+        integer = p.type in ("int", "mesh", "enum")
+        if integer and isinstance(value, (float, np.floating)) and not isinstance(value, (bool, np.bool_)):
+            if not (np.isfinite(value) and float(value).is_integer()):
+                raise ValueError(f"{name}: parameter {key!r} must be {want}, got {value!r}")
+            value = out[key] = int(value)
+        if not _acceptable(p.type, value):
+            raise TypeError(f"{name}: parameter {key!r} must be {want}, got {type(value).__name__} {value!r:.60}")
+        if integer and not isinstance(value, str) and not -2**31 <= int(value) < 2**31:
+            raise ValueError(f"{name}: parameter {key!r} must be {want} within [{p.min:g}, {p.max:g}], got {value}")
+    return out
+
+
+def _acceptable(kind: str, value) -> bool:
+    if kind == "bool":
+        return isinstance(value, (bool, np.bool_, int, np.integer))
+    if isinstance(value, (bool, np.bool_)):
+        return False  # a bool for a number is a mistake (the numpy API refuses it too)
+    if kind in ("int", "mesh"):
+        return isinstance(value, (int, np.integer))
+    if kind == "enum":
+        return isinstance(value, (int, np.integer, str))
+    if kind == "length" and type(value).__module__.startswith("pymeshlab"):
+        return True  # PercentageValue, PureValue, AbsoluteValue
+    if kind in ("float", "length"):
+        return isinstance(value, (int, float, np.integer, np.floating))
+    return True  # a type declared later: pymeshlab's own conversion
 
 
 def _reset_pymeshlab_log() -> None:
@@ -149,6 +202,14 @@ def _palette_expression(channel: int, label: str) -> str:
     return "+".join(f"{int(pal[i, channel])}*({index}=={i})" for i in range(n) if pal[i, channel]) or "0"
 
 
+def _set_labels(ms, mesh, labels, name: str) -> None:
+    """The plugin's labelling of the (current) input layer: the vertex attribute `name` and the
+    vertex quality. pymeshlab cannot set the quality of a mesh in place; MeshLab's per-vertex
+    scalar function can, from the attribute (the labels are small integers: exact)."""
+    mesh.add_vertex_custom_scalar_attribute(labels, name)
+    ms.compute_scalar_by_function_per_vertex(q=name)
+
+
 def _cut_pursuit(self, **kwargs):
     import pymeshlab
 
@@ -164,7 +225,7 @@ def _cut_pursuit(self, **kwargs):
     except ValueError as e:
         raise _fallback_error(name, e) from None
     labels = r.labels.astype(np.float64)
-    m.add_vertex_custom_scalar_attribute(labels, "cut_pursuit_label")
+    _set_labels(self, m, labels, "cut_pursuit_label")
     if params.get("color_by_component", False):
         # pymeshlab cannot set the colours of a mesh in place; MeshLab's colour function can,
         # from the label attribute just added, with the palette as an expression.
@@ -190,7 +251,7 @@ def _octree(self, **kwargs):
         r = octree(m.vertex_matrix(), **{k: _plain(v) for k, v in kwargs.items()})
     except ValueError as e:
         raise _fallback_error(name, e) from None
-    m.add_vertex_custom_scalar_attribute(r.labels.astype(np.float64), "octree_label")
+    _set_labels(self, m, r.labels.astype(np.float64), "octree_label")
     out = pymeshlab.Mesh(vertex_matrix=r.points)
     self.add_mesh(out, _layer_label(self, m, "octree"), set_as_current=True)
     return {"points": int(len(m.vertex_matrix())), "components": int(len(r.points)),

@@ -7,16 +7,20 @@ A call passes when it
     normals; error metrics finite or the documented -1 sentinel, in their ranges), did not
     modify its input, and - when the input is another case's times 2^k - gives that case's
     output times 2^k (the documented scale invariance), or
-  * raised an exception of an expected type (ValueError / RuntimeError through numpy,
-    pymeshlab's exception or RuntimeError through pymeshlab) whose message names one of the
-    case's facts (fuzz_cases.facts) or a parameter, is not a bare C++ what(), and left the
-    input (numpy arrays, or the MeshSet's layers, vertices and faces) as it was.
+  * raised an exception of an expected type (ValueError / RuntimeError through numpy;
+    pymeshlab's exception, RuntimeError, or the shim's TypeError / ValueError through pymeshlab)
+    whose message names one of the case's facts (fuzz_cases.facts) or a parameter, is not a
+    bare C++ what(), and left the input (numpy arrays, or the MeshSet's layers, vertices and
+    faces) as it was.
 Known findings (KNOWN) are failures already reported to the lead; they are counted, not failed.
 """
 from __future__ import annotations
 
 import math
+import os
+import pickle
 import re
+import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -62,16 +66,18 @@ class Known:
     door: str | None         # None: both
     pattern: str             # regex on "<status>: <exception type>: <message> | <problems>"
     needs: tuple = ()        # facts the case must have (fuzz_cases.facts names)
+    params: tuple = ()       # parameters the case must set
 
 
 #: Failures found by the fuzzer and not fixed (tests/test_fuzz.py keeps one reproducer of each as
-#: an xfail(strict=True) regression test). The nine others it found are fixed; their reproducers
+#: an xfail(strict=True) regression test). The ten others it found are fixed; their reproducers
 #: are ordinary regression tests now.
 KNOWN: list[Known] = [
-    Known("pymeshlab-type", "a parameter of the wrong Python type (str for a float, float for an int, None, "
-          "a list) raises pybind11's RuntimeError 'Unable to cast Python instance of type <class ...> to C++ "
-          "type '?'', which does not name the parameter (pymeshlab's own conversion, before the plugin runs)",
-          "pymeshlab", r"Unable to cast Python instance of type"),
+    Known("target-search-slow", "Cut Pursuit with target_points and a reduced problem other than mean "
+          "(reduced = l2 / l1 / tv) on ~100 points in a few well-separated clusters can take 5 to 20 s CPU: "
+          "the search scales beta with alpha, the count jumps (e.g. from 4 to 55 parts) so the bisection runs "
+          "to its precision (~36 solves), and each solve at alpha = beta ~ 1e-8 takes a fraction of a second; "
+          "the fuzzer's per-case timeout calls it a hang", None, r"^hang: ", params=("target_points", "reduced")),
 ]
 
 
@@ -79,7 +85,8 @@ def _known(case: Case, v: Verdict) -> str:
     text = f"{v.status}: {v.exc}: {v.message} | " + " | ".join(v.problems)
     have = {f.name for f in facts(case)}
     for k in KNOWN:
-        if (k.door is None or k.door == case.door) and set(k.needs) <= have and re.search(k.pattern, text, re.S):
+        if (k.door is None or k.door == case.door) and set(k.needs) <= have and set(k.params) <= set(case.params) \
+                and re.search(k.pattern, text, re.S):
             return k.id
     return ""
 
@@ -115,6 +122,8 @@ def _judge(case: Case, raw: Raw) -> Verdict:
         problems.append(f"result could not be checked: {type(e).__name__}: {e}")
     if not problems and case.door == "numpy" and case.scale_pow2 is not None:
         problems += _check_scale(case, raw.result)
+    if not problems and case.door == "numpy" and threads_sampled(case):
+        problems += _check_threads(case)
     return Verdict("fail" if problems else "ok", problems=problems)
 
 
@@ -128,7 +137,8 @@ def _judge_error(case: Case, raw: Raw, fs) -> Verdict:
     if case.door == "numpy":
         expected = (ValueError, RuntimeError) + ((KeyError,) if case.progress == "raise" else ())
     else:
-        expected = pymeshlab_exceptions() + (RuntimeError,)
+        # TypeError / ValueError: meshfilters.pymeshlab_plugin's check of the parameter types
+        expected = pymeshlab_exceptions() + (RuntimeError, TypeError, ValueError)
     if not isinstance(e, expected):
         problems.append(f"unexpected exception type {type(e).__module__}.{type(e).__name__}")
     for pat in UNCLEAR:
@@ -346,6 +356,40 @@ def _check_scale(case: Case, r) -> list[str]:
     return []
 
 
+#: One successful numpy case in this many is run again with threads=1 and threads=2, which must
+#: give the same bits (the core's determinism promise); MF_FUZZ_THREADS_EVERY=1 checks them all.
+THREADS_EVERY = int(os.environ.get("MF_FUZZ_THREADS_EVERY", "8"))
+
+
+def threads_sampled(case: Case) -> bool:
+    """A fixed fraction of the cases, chosen by their content (the same cases in every run)."""
+    return zlib.crc32(pickle.dumps((case.filter, case.params, case.how, fingerprint(case.points)))) % THREADS_EVERY == 0
+
+
+def _result_bits(r):
+    """Everything a result says except its timings, bit for bit."""
+    if isinstance(r, dict):
+        return fingerprint([(k, v) for k, v in sorted(r.items()) if "second" not in k])
+    if hasattr(r, "__dataclass_fields__"):
+        return fingerprint([(k, getattr(r, k)) for k in r.__dataclass_fields__ if "second" not in k])
+    return fingerprint(r)
+
+
+def _check_threads(case: Case) -> list[str]:
+    from fuzz_doors import numpy_entry_takes_threads
+
+    if not numpy_entry_takes_threads(case):
+        return []
+    fn, args, kwargs = numpy_call(case)
+    bits = []
+    for t in (1, 2):
+        try:
+            bits.append(_result_bits(fn(*args, **dict(kwargs, threads=t))))
+        except Exception as e:
+            return [f"threads={t} fails where the case succeeded: {type(e).__name__}: {e}"]
+    return [] if bits[0] == bits[1] else ["threads=1 and threads=2 give different results (not bit-identical)"]
+
+
 # -------------------------------------------------------------------- pymeshlab invariants
 
 def _check_pymeshlab(case: Case, raw: Raw) -> list[str]:
@@ -374,6 +418,9 @@ def _check_pymeshlab(case: Case, raw: Raw) -> list[str]:
         q = a["layers"][cur]["quality"]
         if q is None or len(q) != n or not np.array_equal(q, np.round(q)) or (n and (q.min() < 0 or q.max() >= C)):
             out.append("the input layer's labels (vertex quality) are not integers in [0, #parts)")
+        elif len(np.unique(q)) != C:  # every part has a point
+            out.append(f"the input layer's vertex quality takes {len(np.unique(q))} values for {C} parts "
+                       "(it should be the labels)")
         if not np.array_equal(a["layers"][cur]["V"], inp["V"]) or not np.array_equal(a["layers"][cur]["F"], inp["F"]):
             out.append("a generate filter moved the input vertices or changed its faces")
         others = {i: l for i, l in b["layers"].items() if i != cur}

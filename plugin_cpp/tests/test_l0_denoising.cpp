@@ -7,7 +7,10 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <map>
 #include <random>
+#include <vector>
 
 #include "l0_denoising.h"
 #include "mesh_fixtures.h"
@@ -430,16 +433,37 @@ TEST(L0Denoise, CancelThrowsAndLeavesTheInput) {
   EXPECT_THROW(l0_denoise(noisy, t.F, {}, &progress), Cancelled);
   EXPECT_EQ(calls, 3);
   EXPECT_TRUE((noisy.array() == copy.array()).all());
-  // Progress is reported once per schedule step.
-  int steps = 0, last = -1;
+  // Progress advances once per schedule step (the factorisation repeats the step's percent).
+  std::vector<int> percents;
   bool increasing = true;
   Progress count([&](int pct, std::string_view) {
-    increasing = increasing && pct >= last;
-    last = pct;
-    ++steps;
+    increasing = increasing && (percents.empty() || pct >= percents.back());
+    percents.push_back(pct);
     return true;
   }, 0.0);
   const L0DenoiseResult r = l0_denoise(noisy, t.F, {}, &count);
-  EXPECT_EQ(steps, r.iterations);
   EXPECT_TRUE(increasing);
+  percents.erase(std::unique(percents.begin(), percents.end()), percents.end());
+  EXPECT_EQ(static_cast<int>(percents.size()), r.iterations);  // 100 k / 40: distinct per step
+}
+
+TEST(L0Denoise, CancelIsNoticedInsideAFactorisation) {
+  // Every step calls the callback at least once per 16 columns of its factorisation (on top of
+  // the step's own report), so a stop in the middle of a step ends it there.
+  const auto t = mf_test::torus(60, 40);
+  const MatrixXdR noisy = add_gaussian_noise(t.V, t.F, {0.2, 1});
+  std::map<int, int> calls;  // percent -> calls
+  Progress count([&](int pct, std::string_view) { return ++calls[pct] > 0; }, 0.0);
+  const L0DenoiseResult r = l0_denoise(noisy, t.F, {}, &count);
+  ASSERT_EQ(static_cast<int>(calls.size()), r.iterations);
+  for (auto [pct, n] : calls) EXPECT_GE(n, t.V.rows() / 16) << pct;
+  // Stop at the tenth call of step 1 (2 %): the run stops inside step 1.
+  int in_step1 = 0, last = -1;
+  Progress stop([&](int pct, std::string_view) {
+    last = pct;
+    return !(pct == 2 && ++in_step1 == 10);
+  }, 0.0);
+  EXPECT_THROW(l0_denoise(noisy, t.F, {}, &stop), Cancelled);
+  EXPECT_EQ(last, 2);
+  EXPECT_EQ(in_step1, 10);
 }
