@@ -52,6 +52,10 @@ def main() -> int:
     ap.add_argument("--merge-tolerance", type=float, default=None,
                     help="merge of equal adjacent parts (CutPursuitOptions::merge_tolerance; 0 = off; default: "
                          "the library's)")
+    ap.add_argument("--pd-tolerance-early", type=float, default=None,
+                    help="CutPursuitOptions::pd_tolerance_early (default: the library's; 0 = off)")
+    ap.add_argument("--energy-every", type=int, default=None,
+                    help="energy evaluated every M PD / PPD iterations, Cut Pursuit and direct (default: the library's)")
     ap.add_argument("--l0-target", type=int, default=0,
                     help="instead: weighted l0 Cut Pursuit (means, merge off, 1 thread) with alpha searched "
                          "for this many points, best of 3 (graph + solve), for the Table 2 comparison")
@@ -85,6 +89,10 @@ def main() -> int:
         cmd.append("--merge-every-round")
     if args.merge_tolerance is not None:
         cmd += ["--merge-tolerance", repr(args.merge_tolerance)]
+    if args.pd_tolerance_early is not None:
+        cmd += ["--pd-tolerance-early", repr(args.pd_tolerance_early)]
+    if args.energy_every is not None:
+        cmd += ["--energy-every", str(args.energy_every)]
     cpu = "?"
     try:
         cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))

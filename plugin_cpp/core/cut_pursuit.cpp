@@ -25,6 +25,10 @@ int thread_count(int requested) { return requested > 0 ? requested : omp_get_max
 struct Part {
   long long begin = 0, end = 0;
   bool saturated = false;
+  /// The last round's cut of this (same) part found no split; Solver::cut_grad_ holds the
+  /// gradient it was cut with. The cut is a deterministic function of the gradient (and of the
+  /// part's points and edges), so a bit-identical gradient gives the same no-split again.
+  bool unsplit = false;
   long long size() const { return end - begin; }
 };
 
@@ -119,6 +123,7 @@ class Solver {
     from_.clear();
     ReducedProblemOptions ro = opt_.reduced_options();
     ro.threads = threads;
+    ro.tolerance = tolerance_;
     *st = solve_reduced(rg_, ro, c_, progress, &y_);
     ++solves_;
     return energy_of(c_);
@@ -128,11 +133,13 @@ class Solver {
   double resolve(int threads, Progress* progress, ReducedSolveStats* st) {
     ReducedProblemOptions ro = opt_.reduced_options();
     ro.threads = threads;
+    ro.tolerance = tolerance_;
     *st = solve_reduced(rg_, ro, c_, progress, &y_);
     ++solves_;
     return energy_of(c_);
   }
   int solves() const { return solves_; }
+  void set_tolerance(double t) { tolerance_ = t; }
 
   // Merges adjacent parts whose values differ by at most tol (max norm) into one, with the
   // size-weighted mean as its value, and rebuilds the reduced graph. As parallel-cut-pursuit's
@@ -264,6 +271,7 @@ class Solver {
       Split& s = result[slot[c]];
       if (!s.split) {
         parts_[c].saturated = true;
+        parts_[c].unsplit = true;
         continue;
       }
       ++accepted;
@@ -326,6 +334,7 @@ class Solver {
     y_ = std::move(s.y);
     rg_ = std::move(s.rg);
     from_.clear();
+    for (Part& p : parts_) p.unsplit = false;  // cut_grad_ may hold the undone round's gradients
   }
 
   const std::vector<Part>& parts() const { return parts_; }
@@ -434,6 +443,11 @@ class Solver {
     const int* v = perm_.data() + p.begin;
     const int d = d_;
     gradient(c, v, m, ws);
+    // Skip the cut if its input did not change since it last found nothing (l1: the centred
+    // gradient depends on the signs of c_A - c_B only, so this is the common case).
+    double* last = cut_grad_.data() + static_cast<size_t>(p.begin) * d;
+    if (p.unsplit && std::equal(ws.grad.begin(), ws.grad.end(), last)) return out;
+    std::copy(ws.grad.begin(), ws.grad.end(), last);
     ws.cell.assign(m, 0);
     ws.term.resize(m);
     double deriv = 0, ref = 0;
@@ -532,11 +546,15 @@ class Solver {
   std::vector<double> w_, coef_, cap_;  // per CSR slot: normalised w, R's edge coefficient, alpha * coef
   std::vector<double> wr_, wq_;         // per edge: R's and Q's weights in the energy
   std::vector<double> terminal_ = std::vector<double>(n_, 0.0);
+  // Per position of perm_ (a part that is not split keeps its segment and order): the gradient
+  // its last cut used (Part::unsplit).
+  std::vector<double> cut_grad_ = std::vector<double>(static_cast<size_t>(n_) * d_, 0.0);
   PartitionCut cut_;
   Progress* progress_ = nullptr;  // of the running iterate(), polled inside the cuts
   double rp_ = 1, rq_ = 1;
   bool persistent_ = false;
   int solves_ = 0;
+  double tolerance_ = opt_.pd_tolerance;  // of the reduced solves (pd_tolerance_early at first)
   MatrixXdR c_, y_;        // part values; duals of the reduced edges of rg_ (warm starts)
   std::vector<int> from_;  // after a split: the part each part came from (itself if not split)
   ReducedGraph rg_;
@@ -559,6 +577,8 @@ void CutPursuitOptions::validate() const {
   require(reduced != ReducedRegularizer::TV || reduced_q > 1, "the TV reduced regulariser needs reduced_q > 1");
   require(std::isfinite(precond_a) && precond_a >= 0 && precond_a <= 2, "precond_a must be in [0, 2]");
   require(finite_ge(pd_tolerance, 0), "pd_tolerance must be a finite number >= 0");
+  require(finite_ge(pd_tolerance_early, 0), "pd_tolerance_early must be a finite number >= 0");
+  require(pd_energy_every >= 1 && pd_energy_every <= 1000, "pd_energy_every must be in [1, 1000]");
   require(pd_max_iterations >= 1 && pd_max_iterations <= 10000000, "pd_max_iterations must be in [1, 1e7]");
   require(max_iterations >= 0 && max_iterations <= 10000, "max_iterations must be in [0, 10000]");
   require(kmeans_iterations >= 1 && kmeans_iterations <= 1000, "kmeans_iterations must be in [1, 1000]");
@@ -581,6 +601,7 @@ ReducedProblemOptions CutPursuitOptions::reduced_options() const {
   r.precond_a = precond_a;
   r.tolerance = pd_tolerance;
   r.max_iterations = pd_max_iterations;
+  r.energy_every = pd_energy_every;
   r.threads = threads;
   return r;
 }
@@ -612,6 +633,8 @@ CutPursuitResult cut_pursuit(const MatrixXdR& P, const Graph& g, const CutPursui
   s.init();
   if (progress) progress->tick();
   ReducedSolveStats rs;
+  bool loose = opt.pd_tolerance_early > opt.pd_tolerance && !mean_reduced(opt);
+  if (loose) s.set_tolerance(opt.pd_tolerance_early);
   auto tr = Clock::now();
   double J = s.reduce(threads, progress, &rs);
   st.parts.push_back(static_cast<int>(s.parts().size()));
@@ -642,6 +665,22 @@ CutPursuitResult cut_pursuit(const MatrixXdR& P, const Graph& g, const CutPursui
     ++st.merge_rejected;
     return 0;
   };
+  // Early rounds at pd_tolerance_early; then the partition is re-solved to pd_tolerance (kept
+  // only if J does not rise, which it can only when alpha R != beta Q) and the rounds go on.
+  auto tighten = [&] {
+    loose = false;
+    s.set_tolerance(opt.pd_tolerance);
+    Solver::State before = s.save();
+    auto t = Clock::now();
+    const double Jt = s.resolve(threads, progress, &rs);
+    if (Jt <= J)
+      J = Jt;
+    else
+      s.restore(std::move(before));
+    res.energy.back() = J;
+    st.pd_iterations.back() += rs.iterations;
+    st.pd_seconds.back() += since(t);
+  };
   for (int it = 0; it < opt.max_iterations; ++it) {
     if (progress)
       progress->report(static_cast<int>(99.0 * s.saturated_points() / n), "cut pursuit, iteration " + std::to_string(it + 1));
@@ -651,19 +690,26 @@ CutPursuitResult cut_pursuit(const MatrixXdR& P, const Graph& g, const CutPursui
     const int split = s.iterate(threads, progress);
     const double tcut = since(tc);
     if (split == 0) {
+      if (loose) {
+        tighten();
+        continue;
+      }
       converged = true;
       break;
     }
     tr = Clock::now();
     const double Jn = s.reduce(threads, progress, &rs);
-    res.iterations = it + 1;
+    if (!(Jn < J) && loose) {
+      s.restore(std::move(saved));
+      tighten();
+      continue;
+    }
     if (!(Jn < J)) {
       // Within the reduced solver's round-off: no cut decreases the energy, i.e. converged.
       converged = std::abs(Jn - J) <= 1e-9 * std::abs(J);
       // No decrease: the finer partition did not lower J (possible when alpha R != beta Q, or at
       // the solver's round-off when they are equal). Undo the round and stop.
-      s.restore(std::move(saved));
-      res.iterations = it;  // the undone round does not count: energy keeps iterations + 1 values
+      s.restore(std::move(saved));  // the undone round does not count
       st.stalled = !converged;
       break;
     }
@@ -677,6 +723,8 @@ CutPursuitResult cut_pursuit(const MatrixXdR& P, const Graph& g, const CutPursui
     st.cut_seconds.push_back(tcut);
     st.merged.push_back(merged);
   }
+  if (loose) tighten();  // max_iterations reached in the early rounds
+  res.iterations = static_cast<int>(res.energy.size()) - 1;  // rounds kept: energy has one value more
   if (merge && !opt.merge_every_round) {
     int pd_its = 0;
     const int merged = merge_step(&pd_its);

@@ -49,6 +49,13 @@ struct CutPursuitOptions {
   double precond_a = 1;      ///< a in [0, 2] of (30)
   double pd_tolerance = 1e-5;    ///< relative energy change that stops PD / PPD
   int pd_max_iterations = 5000;  ///< PD / PPD iterations per reduced solve at most
+  /// Relative energy change that stops the reduced solves of the early rounds, whose solutions
+  /// only steer the next cut: used until the cuts first stop (or a round does not lower J),
+  /// then the current partition is re-solved to pd_tolerance and the rounds go on with it, so
+  /// that the stopping test and the result are those of pd_tolerance. <= pd_tolerance: off.
+  double pd_tolerance_early = 1e-3;
+  /// ReducedProblemOptions::energy_every of the reduced solves.
+  int pd_energy_every = 10;
   bool debias = false;       ///< Section 4.5: return the part means (a final solve with beta = 0)
   int max_iterations = 50;   ///< cut / reduce rounds at most
   int kmeans_iterations = 8; ///< Lloyd iterations of the 2-means (L0, TV)

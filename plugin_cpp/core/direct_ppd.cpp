@@ -14,6 +14,7 @@ void DirectPpdOptions::validate() const {
   ReducedProblemOptions r;
   r.p = p, r.q = q, r.beta = beta, r.solver = solver, r.ppd_step = ppd_step, r.precond_a = precond_a;
   r.tolerance = tolerance, r.max_iterations = max_iterations, r.threads = threads;
+  r.energy_every = energy_every;
   r.validate();
   require(std::isfinite(merge_radius) && merge_radius >= 0, "merge_radius must be a finite number >= 0");
 }
@@ -43,6 +44,7 @@ DirectPpdResult direct_ppd(const MatrixXdR& P, const Graph& g, const DirectPpdOp
   r.p = opt.p, r.q = opt.q, r.beta = opt.beta, r.solver = opt.solver, r.ppd_step = opt.ppd_step;
   r.precond_a = opt.precond_a, r.tolerance = opt.tolerance, r.max_iterations = opt.max_iterations;
   r.threads = opt.threads;
+  r.energy_every = opt.energy_every;
   MatrixXdR c = X;
   ReducedSolveStats st = solve_reduced(rg, r, c, progress);
   res.energy = st.energy;

@@ -19,6 +19,7 @@ struct DirectPpdOptions {
   double precond_a = 1;
   double tolerance = 1e-5;      ///< relative energy change that stops the solver
   int max_iterations = 100000;
+  int energy_every = 10;        ///< ReducedProblemOptions::energy_every (as Cut Pursuit's default)
   double merge_radius = 1e-3;   ///< merge distance, relative to the bounding-box diagonal
   int threads = 0;
   void validate() const;

@@ -73,6 +73,7 @@ void ReducedProblemOptions::validate() const {
   require(std::isfinite(tolerance) && tolerance >= 0, "reduced problem: pd_tolerance must be >= 0");
   require(max_iterations >= 1, "reduced problem: pd_max_iterations must be at least 1");
   require(power_iterations >= 1, "reduced problem: power_iterations must be at least 1");
+  require(energy_every >= 1 && energy_every <= 1000, "reduced problem: energy_every must be in [1, 1000]");
   require(threads >= 0 && threads <= 1024, "threads must be in [0, 1024] (0 = all cores)");
 }
 
@@ -244,6 +245,8 @@ ReducedSolveStats solve_reduced(const ReducedGraph& rg, const ReducedProblemOpti
   MatrixXdR y = dual && dual->rows() == M && dual->cols() == d ? *dual : MatrixXdR::Zero(M, d);
   MatrixXdR cbar = c, best = c;
   double e_prev = energy(c), e_best = e_prev;
+  int prev_it = 0;  // the iteration of e_prev
+  const int every = opt.energy_every;
   const double qs = conjugate_exponent(q);
   for (int it = 1; it <= opt.max_iterations; ++it) {
     // Dual step: y = prox_{sigma F^*}(y + sigma K cbar). Small problems stay serial: thousands
@@ -282,17 +285,25 @@ ReducedSolveStats solve_reduced(const ReducedGraph& rg, const ReducedProblemOpti
         cbar(A, j) = nw + opt.theta * (nw - old);
       }
     }
-    const double e_now = energy(c);
     st.iterations = it;
-    if (e_now < e_best) {
-      e_best = e_now;
-      best = c;
+    // The energy (a third of an iteration's work) only at iterations k - 1 and k for k a multiple
+    // of energy_every (and at the last): the stopping test compares E_k with E_{k-1} as before,
+    // only at fewer k, and the best iterate is the best of those evaluated.
+    const bool test = it % every == 0 || it == opt.max_iterations;
+    if (test || (it + 1) % every == 0) {
+      const double e_now = energy(c);
+      if (e_now < e_best) {
+        e_best = e_now;
+        best = c;
+      }
+      if (test && prev_it == it - 1 &&
+          (std::abs(e_now - e_prev) <= opt.tolerance * std::abs(e_now) || e_now <= opt.target_energy)) {
+        st.converged = true;
+        break;
+      }
+      e_prev = e_now;
+      prev_it = it;
     }
-    if (std::abs(e_now - e_prev) <= opt.tolerance * std::abs(e_now) || e_now <= opt.target_energy) {
-      st.converged = true;
-      break;
-    }
-    e_prev = e_now;
     if (progress && it % 100 == 0)
       progress->report(static_cast<int>(100.0 * it / opt.max_iterations), "reduced problem, iteration " + std::to_string(it));
     else if (progress)

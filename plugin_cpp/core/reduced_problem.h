@@ -66,6 +66,9 @@ struct ReducedProblemOptions {
   int max_iterations = 10000;
   /// Also stop once the energy is <= this (benchmarks: iterations to a given accuracy).
   double target_energy = -std::numeric_limits<double>::infinity();
+  /// Evaluate the energy (for the stopping test and the best iterate) only at iterations k - 1
+  /// and k, k a multiple of this (and at the last); 1: every iteration.
+  int energy_every = 1;
   int power_iterations = 100;  ///< PD only: power iteration for ||K||
   int threads = 0;             ///< OpenMP threads, 0 = all; the result does not depend on it
   void validate() const;

@@ -11,12 +11,15 @@
 //     --solvers LIST     comma-separated subset of pd,ppd (default both)
 //     --direct           also run the direct PPD baseline (l1, beta = alpha) and compare with l1 / l1 + PPD
 //     --threads T        OpenMP threads (default 1: the load of a shared machine makes more noisy)
+//     --pd-tolerance-early T, --energy-every M   CutPursuitOptions::pd_tolerance_early, pd_energy_every
+//                        (M also for the direct baseline); default the library's
 //   cloud.bin: int64 n, int64 d, then n*d doubles (row-major); scripts/bench_cut_pursuit.py
 //   writes them from the shared data and runs this program.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -63,7 +66,8 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
   std::string name = "cloud", variants = "l2,l1,tv", solvers = "pd,ppd";
   double alpha = 1, l0_alpha = -1, l2_beta = -1, merge_tolerance = CutPursuitOptions{}.merge_tolerance;
   bool direct = false, merge_every_round = false;
-  int threads = 1;
+  int threads = 1, energy_every = CutPursuitOptions{}.pd_energy_every;
+  double tolerance_early = CutPursuitOptions{}.pd_tolerance_early;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -81,6 +85,8 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
     else if (a == "--threads") threads = std::atoi(next());
     else if (a == "--merge-tolerance") merge_tolerance = std::atof(next());
     else if (a == "--merge-every-round") merge_every_round = true;
+    else if (a == "--pd-tolerance-early") tolerance_early = std::atof(next());
+    else if (a == "--energy-every") energy_every = std::atoi(next());
     else throw std::invalid_argument("unknown option " + a);
   }
   if (l0_alpha < 0) l0_alpha = 3 * alpha;
@@ -95,7 +101,7 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
     PartitionRegularizer R;
     ReducedRegularizer Q;
   };
-  double cp_ppd_l1 = 0, cp_ppd_l1_J = 0;
+  double cp_ppd_l1 = 0, cp_ppd_l1_J = 0, cp_cpu = 0;
   long long cp_ppd_l1_points = 0;
   for (V v : {V{"l2", "l0 partition + l2 reduced (p = q = 2)", PartitionRegularizer::L0, ReducedRegularizer::L2},
               V{"l1", "anisotropic l1 / l1", PartitionRegularizer::L1, ReducedRegularizer::L1},
@@ -108,10 +114,14 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
       o.partition = v.R, o.reduced = v.Q, o.solver = s, o.threads = threads;
       o.merge_tolerance = merge_tolerance;
       o.merge_every_round = merge_every_round;
+      o.pd_tolerance_early = tolerance_early;
+      o.pd_energy_every = energy_every;
       o.alpha = v.R == PartitionRegularizer::L0 ? l0_alpha : alpha;
       o.beta = v.R == PartitionRegularizer::L0 ? l2_beta : alpha;
       CutPursuitStats st;
+      const std::clock_t c0 = std::clock();
       auto r = cut_pursuit(P, g, o, nullptr, &st);
+      const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
       const long long its = std::accumulate(st.pd_iterations.begin(), st.pd_iterations.end(), 0LL);
       const int capped = static_cast<int>(std::count_if(st.pd_iterations.begin(), st.pd_iterations.end(),
                                                         [&](int k) { return k >= o.pd_max_iterations; }));
@@ -120,25 +130,34 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
                   v.label, pd ? "PD" : "PPD", o.alpha, o.beta, (long long)r.points.rows(), r.iterations,
                   st.reduced_solves, its, capped, secs, r.seconds_solve, r.energy.back(),
                   st.stalled ? "stalled" : r.converged ? "converged" : "max rounds");
-      std::printf("<!-- %s %s: cuts %.2f s, parts merged %d (merge tolerance %g, %d merges undone) -->\n", v.key,
-                  pd ? "PD" : "PPD", std::accumulate(st.cut_seconds.begin(), st.cut_seconds.end(), 0.0),
-                  std::accumulate(st.merged.begin(), st.merged.end(), 0), o.merge_tolerance, st.merge_rejected);
+      std::printf("<!-- %s %s: cuts %.2f s, CPU %.2f s, parts merged %d (merge tolerance %g, %d merges undone), "
+                  "early pd_tolerance %g, energy every %d -->\n", v.key,
+                  pd ? "PD" : "PPD", std::accumulate(st.cut_seconds.begin(), st.cut_seconds.end(), 0.0), cpu,
+                  std::accumulate(st.merged.begin(), st.merged.end(), 0), o.merge_tolerance, st.merge_rejected,
+                  o.pd_tolerance_early, o.pd_energy_every);
+      std::printf("<!-- %s %s per round: parts/PPD iterations/reduced s/cut s:", v.key, pd ? "PD" : "PPD");
+      for (size_t k = 0; k < st.parts.size(); ++k)
+        std::printf(" %d/%d/%.2f/%.2f", st.parts[k], st.pd_iterations[k], st.pd_seconds[k], st.cut_seconds[k]);
+      std::printf(" -->\n");
       std::fflush(stdout);
       if (v.R == PartitionRegularizer::L1 && !pd)
-        cp_ppd_l1 = r.seconds_solve, cp_ppd_l1_J = r.energy.back(), cp_ppd_l1_points = r.points.rows();
+        cp_ppd_l1 = r.seconds_solve, cp_ppd_l1_J = r.energy.back(), cp_ppd_l1_points = r.points.rows(), cp_cpu = cpu;
     }
   }
   if (direct) {
     DirectPpdOptions d;
-    d.p = d.q = 1, d.beta = alpha, d.threads = threads;
+    d.p = d.q = 1, d.beta = alpha, d.threads = threads, d.energy_every = energy_every;
+    const std::clock_t c0 = std::clock();
     auto r = direct_ppd(P, g, d);
+    const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
     std::printf("| %s | direct PPD, l1 (Section 4.2) | PPD | - | %g | %lld | - | 1 | %d | %d | %.2f | %.2f | %.8g | %s |\n",
                 name.c_str(), alpha, (long long)r.points.rows(), r.iterations, r.converged ? 0 : 1, r.seconds,
                 r.seconds, r.energy, r.converged ? "converged" : "max iterations");
     if (cp_ppd_l1 > 0)
-      std::printf("<!-- RATIO %s alpha=%g: direct %.2f s / Cut Pursuit l1 + PPD %.2f s = %.2fx; energies J_cp / J_direct = "
-                  "%.6f (%.8g vs %.8g); points %lld vs %lld -->\n",
-                  name.c_str(), alpha, r.seconds, cp_ppd_l1, r.seconds / cp_ppd_l1, cp_ppd_l1_J / r.energy,
+      std::printf("<!-- RATIO %s alpha=%g: direct %.2f s / Cut Pursuit l1 + PPD %.2f s = %.2fx (CPU %.2f s / %.2f s = "
+                  "%.2fx); energies J_cp / J_direct = %.6f (%.8g vs %.8g); points %lld vs %lld -->\n",
+                  name.c_str(), alpha, r.seconds, cp_ppd_l1, r.seconds / cp_ppd_l1, cpu, cp_cpu, cpu / cp_cpu,
+                  cp_ppd_l1_J / r.energy,
                   cp_ppd_l1_J, r.energy, cp_ppd_l1_points, (long long)r.points.rows());
   }
   std::printf("<!-- %s done, load average at end %s -->\n", name.c_str(), loadavg().c_str());
@@ -166,7 +185,7 @@ int main(int argc, char** argv) {
     PartitionRegularizer R;
     ReducedRegularizer Q;
   };
-  double cp_ppd_l1 = 0, cp_ppd_l1_J = 0;
+  double cp_ppd_l1 = 0, cp_ppd_l1_J = 0, cp_cpu = 0;
   for (V v : {V{"l1 / l1 (Table 1)", PartitionRegularizer::L1, ReducedRegularizer::L1},
               V{"TV / TV", PartitionRegularizer::TV, ReducedRegularizer::TV},
               V{"l0 / l2 (Fig. 7)", PartitionRegularizer::L0, ReducedRegularizer::L2},
@@ -178,7 +197,9 @@ int main(int argc, char** argv) {
       if (v.R == PartitionRegularizer::L0) o.alpha = 10 * alpha;
       o.solver = s;
       CutPursuitStats st;
+      const std::clock_t c0 = std::clock();
       auto r = cut_pursuit(P, g, o, nullptr, &st);
+      const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
       const long long its = std::accumulate(st.pd_iterations.begin(), st.pd_iterations.end(), 0LL);
       const double secs = std::accumulate(st.pd_seconds.begin(), st.pd_seconds.end(), 0.0);
       std::printf("%-22s %-4s %8lld %7d %9lld %9.3f %10.3f %10.6g%s\n", v.name, s == ReducedSolver::PD ? "PD" : "PPD",
