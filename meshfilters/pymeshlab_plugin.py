@@ -173,10 +173,13 @@ def _cut_pursuit(self, **kwargs):
     out = pymeshlab.Mesh(vertex_matrix=r.points)
     out.add_vertex_custom_scalar_attribute(r.representatives.astype(np.float64), "source_index")
     self.add_mesh(out, _layer_label(self, m, "cut pursuit"), set_as_current=True)
-    return {"points": int(len(V)), "components": int(len(r.points)), "iterations": int(r.iterations),
-            "energy": float(r.energy[-1]), "seconds": float(r.seconds_graph + r.seconds_solve),
-            "alpha": float(r.alpha), "beta": float(r.beta), "solves": int(r.solves),
-            "target_reached": bool(r.target_reached)}
+    out = {"points": int(len(V)), "components": int(len(r.points)), "iterations": int(r.iterations),
+           "energy": float(r.energy[-1]), "seconds": float(r.seconds_graph + r.seconds_solve),
+           "alpha": float(r.alpha), "beta": float(r.beta), "solves": int(r.solves),
+           "target_reached": bool(r.target_reached)}
+    if r.message:
+        out["message"] = r.message  # as the MeshLab filter's result (run_sparsify.cpp)
+    return out
 
 
 def _octree(self, **kwargs):

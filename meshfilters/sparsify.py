@@ -34,6 +34,8 @@ class SparsifyResult:
     target_reached  False when no alpha gave target_points within 1 %
     adjusted_from   > 0 when the count jumped across target_points as alpha varied and the
                     result with this many points was merged down to it (l1, TV, l2 variants)
+    message     with target_points: empty, or why the target was missed or adjusted, with the two
+                neighbouring counts the search found and their alphas
     seconds_graph, seconds_solve  wall-clock times of the kNN graph and of Cut Pursuit
     """
 
@@ -52,6 +54,7 @@ class SparsifyResult:
     seconds_graph: float
     seconds_solve: float
     adjusted_from: int = 0
+    message: str = ""
 
 
 def as_points(points) -> np.ndarray:
@@ -77,7 +80,8 @@ def _result(r) -> SparsifyResult:
                           target_reached=bool(r["target_reached"]),
                           iterations=int(r["iterations"]), converged=bool(r["converged"]),
                           scale=float(r["scale"]), seconds_graph=float(r["seconds_graph"]),
-                          seconds_solve=float(r["seconds_solve"]), adjusted_from=int(r.get("adjusted_from", 0)))
+                          seconds_solve=float(r["seconds_solve"]), adjusted_from=int(r.get("adjusted_from", 0)),
+                          message=str(r.get("message", "")))
 
 
 def as_faces(faces, num_points: int) -> np.ndarray:

@@ -66,6 +66,7 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
   long long n_lo = count(best), n_hi = count(best);
   while (n_lo < N && solves < opt.max_solves) {
     if (lo < 1e-12) break;  // alpha ~ 0 keeps every distinct point (l0): N is above that
+    hi = lo, n_hi = n_lo;  // too few points: the upper end of the bracket
     lo /= 8;
     auto r = solve(lo);
     n_lo = count(r);
@@ -75,22 +76,46 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
                                std::to_string(n_lo) + " at alpha = " + std::to_string(lo) +
                                "); ask for fewer points");
   while (n_hi > N && n_hi > opt.min_count && solves < opt.max_solves && hi < 1e15) {
+    lo = hi, n_lo = n_hi;  // too many points: the lower end of the bracket
     hi *= 8;
     auto r = solve(hi);
     n_hi = count(r);
     if (better(r)) best = std::move(r);
   }
+  // Inside the bracket: regula falsi on log count against log alpha (the count follows roughly a
+  // power of alpha), kept to [5 %, 95 %] of the bracket and bisection after two steps that moved
+  // the same end (Illinois-like safeguard), so it never does worse than about bisection.
+  int same_side = 0, last_side = 0;
   while (std::llabs(count(best) - N) > tol && solves < opt.max_solves && hi / lo > 1 + opt.alpha_precision) {
-    const double mid = std::sqrt(lo * hi);
+    double t = 0.5;
+    if (same_side < 2 && n_lo > n_hi && n_lo > 0 && n_hi > 0) {
+      t = (std::log(static_cast<double>(n_lo)) - std::log(static_cast<double>(N))) /
+          (std::log(static_cast<double>(n_lo)) - std::log(static_cast<double>(n_hi)));
+      t = std::min(0.95, std::max(0.05, t));
+    }
+    const double mid = std::exp(std::log(lo) + t * (std::log(hi) - std::log(lo)));
     auto r = solve(mid);
-    if (count(r) >= N) lo = mid;
-    else hi = mid;
+    const int side = count(r) >= N ? -1 : 1;
+    same_side = side == last_side ? same_side + 1 : 1;
+    last_side = side;
+    if (side < 0) lo = mid, n_lo = count(r);
+    else hi = mid, n_hi = count(r);
     if (better(r)) best = std::move(r);
   }
-  if (std::llabs(count(best) - N) > tol && adjust && above.points.rows() > 0) {
+  const bool missed = std::llabs(count(best) - N) > tol;
+  if (missed) {
+    // The two neighbouring counts: the nearest above (or at) and below the target.
+    best.message = "target " + std::to_string(N) + " points not reached within " + std::to_string(tol) +
+                   " after " + std::to_string(solves) + " solves: alpha " + std::to_string(lo) + " gives " +
+                   std::to_string(n_lo) + " points, alpha " + std::to_string(hi) + " gives " + std::to_string(n_hi) +
+                   (solves >= opt.max_solves ? " (solve cap reached)" : " (the count jumps across the target)");
+  }
+  if (missed && adjust && above.points.rows() > 0) {
     const long long from = count(above);
     adjust(above, N, progress ? &relay : nullptr);
     if (std::llabs(count(above) - N) <= tol) {
+      above.message = best.message + "; the result with " + std::to_string(from) + " points (alpha " +
+                      std::to_string(above.alpha) + ") was merged down to " + std::to_string(count(above));
       best = std::move(above);
       best.adjusted_from = from;
     }

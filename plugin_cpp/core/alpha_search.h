@@ -2,8 +2,10 @@
 // points. Tenbrinck et al. (2019) set alpha by hand; a user asking for N points needs the inverse.
 // The number of parts falls (not necessarily strictly) as alpha grows: a larger alpha prices every
 // jump higher, so fewer splits pay off. So alpha is bracketed by factors of 8 from the first
-// guess, then bisected in log alpha, until |count - N| <= floor(tolerance * N). The graph is built
-// once by the caller; every solve is a full, deterministic Cut Pursuit run on it.
+// guess, then narrowed by regula falsi on log count vs log alpha (safeguarded by bisection), until
+// |count - N| <= floor(tolerance * N). The graph is built once by the caller; every solve is a
+// full, deterministic Cut Pursuit run on it. A missed target is said in result.message with the
+// two neighbouring counts.
 #pragma once
 
 #include <functional>
@@ -30,7 +32,7 @@ struct AlphaSearchOptions {
   /// The fewest points any alpha gives: the connected components of the graph (parts never
   /// span two; isolated points, e.g. mesh vertices in no triangle, are components of their own).
   long long min_count = 1;
-  int max_solves = 60;      ///< solves at most (the best one found is returned)
+  int max_solves = 30;      ///< solves at most (the best one found is returned, and message says so)
   /// The bisection stops when hi / lo <= 1 + alpha_precision: below that the count changes by
   /// jumps that a finer alpha does not resolve.
   double alpha_precision = 1e-6;

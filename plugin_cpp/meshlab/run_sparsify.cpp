@@ -33,6 +33,7 @@ FilterOutcome outcome(const FilterInput& in, std::shared_ptr<mf::CutPursuitResul
   out.result["beta"] = res->beta;
   out.result["solves"] = res->solves;
   out.result["target_reached"] = res->target_reached;
+  if (!res->message.empty()) out.result["message"] = QString::fromStdString(res->message);  // shown in the log
   if (color) out.post_condition = MeshModel::MM_VERTCOLOR;
   const std::string label(label_name), layer_suffix(suffix);
   out.commit = [res, cloud, colors, label, layer_suffix](MeshDocument& md, MeshModel& input) {

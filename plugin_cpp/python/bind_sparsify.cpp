@@ -28,6 +28,7 @@ nb::dict to_dict(mf::CutPursuitResult&& r) {
   d["solves"] = r.solves;
   d["target_reached"] = r.target_reached;
   d["adjusted_from"] = r.adjusted_from;
+  d["message"] = r.message;
   d["energy"] = r.energy;
   d["iterations"] = r.iterations;
   d["converged"] = r.converged;

@@ -184,7 +184,11 @@ TEST(SparsifyTarget, StallingVariantsReportTheNearestCountHonestly) {
     EXPECT_LE(std::llabs(count(r) - 150), 30);
     EXPECT_LE(r.solves, mf::AlphaSearchOptions{}.max_solves);
     EXPECT_EQ(r.beta, Q == SparsifyReduced::Mean ? 0.0 : r.alpha);  // the means have no beta
-    expect_reproducible(P, o, r);
+    // A result merged down to the target (the count jumped across it) is not one solve's.
+    if (r.adjusted_from > 0)
+      EXPECT_GT(r.adjusted_from, count(r));
+    else
+      expect_reproducible(P, o, r);
   }
 }
 
