@@ -11,7 +11,9 @@ direct PPD baseline), and the load average at start and end. Columns: reduced so
 summed PD / PPD iterations and seconds, solves stopped by pd_max_iterations (5000), the whole
 Cut Pursuit time (partition + reduced), the final energy J of (P) in normalised units.
 --variants none --direct runs the direct baseline alone; --l0-target N instead runs the weighted
-l0 Cut Pursuit with alpha searched for N points (the Table 2 comparison). Results and commands:
+l0 Cut Pursuit with alpha searched for N points (the Table 2 comparison); --targets F1,F2,..
+instead runs mf.sparsify(target_points = F * #P) for the l1 / l1 and TV / TV variants (1 thread)
+and prints the count reached, the error, the solves and the seconds. Results and commands:
 docs/benchmarks_cut_pursuit.md.
 """
 from __future__ import annotations
@@ -59,6 +61,9 @@ def main() -> int:
     ap.add_argument("--l0-target", type=int, default=0,
                     help="instead: weighted l0 Cut Pursuit (means, merge off, 1 thread) with alpha searched "
                          "for this many points, best of 3 (graph + solve), for the Table 2 comparison")
+    ap.add_argument("--targets", default="",
+                    help="instead: the alpha search for these fractions of the points (e.g. 0.01,0.05,0.2), "
+                         "variants l1 and tv of --variants, with the Python module")
     args = ap.parse_args()
 
     sys.path.insert(0, args.data_dir)
@@ -66,6 +71,8 @@ def main() -> int:
 
     P, _ = load.load(args.data)
     P = np.ascontiguousarray(P, dtype=np.float64)
+    if args.targets:
+        return targets(P, args)
     if args.l0_target:
         sys.path.insert(0, str(ROOT))
         import meshfilters as mf
@@ -110,6 +117,28 @@ def main() -> int:
         cmd[1] = str(path)
         env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
         return subprocess.run(cmd, env=env).returncode
+
+
+def targets(P: np.ndarray, args) -> int:
+    sys.path.insert(0, str(ROOT))
+    import meshfilters as mf
+
+    print(f"<!-- {args.data}: {len(P)} points, 1 thread, load average at start {os.getloadavg()[0]:.2f}; "
+          f"command: python3 scripts/bench_cut_pursuit.py {' '.join(sys.argv[1:])} -->")
+    print("| data | variant | target | points | error % | solves | alpha | adjusted from | s | message |\n"
+          "|---|---|---:|---:|---:|---:|---:|---:|---:|---|")
+    for v in ("l1", "tv"):
+        if v not in args.variants.split(","):
+            continue
+        for f in (float(x) for x in args.targets.split(",")):
+            N = max(1, round(f * len(P)))
+            r = mf.sparsify(P, regularization=v, reduced=v, target_points=N, threads=1)
+            err = 100 * abs(len(r.points) - N) / N
+            print(f"| {args.data} | {v} / {v} | {N:,} ({100 * f:g} %) | {len(r.points):,} | {err:.2f} | {r.solves} "
+                  f"| {r.alpha:.5g} | {r.adjusted_from or '-'} | {r.seconds_graph + r.seconds_solve:.1f} "
+                  f"| {r.message or '-'} |", flush=True)
+    print(f"<!-- load average at end {os.getloadavg()[0]:.2f} -->")
+    return 0
 
 
 if __name__ == "__main__":

@@ -77,13 +77,32 @@ def test_target_points_for_descent_variants(regularization, reduced):
             assert coarse.setdefault(fine, c) == c  # every part of the run lies in one output part
 
 
+@pytest.mark.parametrize("regularization", ["l1", "tv"])
+def test_target_points_within_one_percent_at_1_5_20_percent(regularization):
+    # The targets (1 %, 5 %, 20 % of the points) on a small cloud: met within 1 % (the
+    # search, or the merge of the nearest result above it, which the message then explains).
+    P = surface_cloud(4000, 7)
+    for N in (40, 200, 800):
+        r = mf.sparsify(P, regularization=regularization, reduced=regularization, target_points=N, **ONE)
+        assert r.target_reached and abs(len(r.points) - N) <= N // 100, (N, len(r.points), r.message)
+        assert r.solves <= 30
+        if r.adjusted_from:
+            assert f"{r.adjusted_from} points" in r.message and f"merged down to {len(r.points)}" in r.message
+        else:
+            assert r.message == ""
+
+
 def test_target_points_keep_the_beta_ratio_and_report_honestly():
     P = surface_cloud(1500, 4)
     r = mf.sparsify(P, regularization="tv", reduced="l2", alpha=2.0, beta=6.0, target_points=150, **ONE)
     assert r.beta == pytest.approx(3 * r.alpha, rel=1e-15)
     assert r.target_reached == (abs(len(r.points) - 150) <= 1)
     s = mf.sparsify(P, regularization="l1", reduced="mean", target_points=150, **ONE)
-    assert s.beta == 0 and s.target_reached == (abs(len(s.points) - 150) <= 1) and s.solves <= 60
+    assert s.beta == 0 and s.target_reached == (abs(len(s.points) - 150) <= 1) and s.solves <= 30
+    for t in (r, s):  # a miss (or a merge down to the target) says why, with the neighbouring counts
+        assert (t.message != "") == (not t.target_reached or t.adjusted_from > 0)
+        if t.message:
+            assert t.message.startswith("target 150 points not reached") and " gives " in t.message
 
 
 def test_target_points_for_variants_deterministic_and_scale_invariant():

@@ -66,7 +66,7 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
   long long n_lo = count(best), n_hi = count(best);
   while (n_lo < N && solves < opt.max_solves) {
     if (lo < 1e-12) break;  // alpha ~ 0 keeps every distinct point (l0): N is above that
-    hi = lo, n_hi = n_lo;  // too few points: the upper end of the bracket
+    if (opt.secant) hi = lo, n_hi = n_lo;  // too few points: the upper end of the bracket
     lo /= 8;
     auto r = solve(lo);
     n_lo = count(r);
@@ -76,7 +76,7 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
                                std::to_string(n_lo) + " at alpha = " + std::to_string(lo) +
                                "); ask for fewer points");
   while (n_hi > N && n_hi > opt.min_count && solves < opt.max_solves && hi < 1e15) {
-    lo = hi, n_lo = n_hi;  // too many points: the lower end of the bracket
+    if (opt.secant) lo = hi, n_lo = n_hi;  // too many points: the lower end of the bracket
     hi *= 8;
     auto r = solve(hi);
     n_hi = count(r);
@@ -88,7 +88,7 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
   int same_side = 0, last_side = 0;
   while (std::llabs(count(best) - N) > tol && solves < opt.max_solves && hi / lo > 1 + opt.alpha_precision) {
     double t = 0.5;
-    if (same_side < 2 && n_lo > n_hi && n_lo > 0 && n_hi > 0) {
+    if (opt.secant && same_side < 2 && n_lo > n_hi && n_lo > 0 && n_hi > 0) {
       t = (std::log(static_cast<double>(n_lo)) - std::log(static_cast<double>(N))) /
           (std::log(static_cast<double>(n_lo)) - std::log(static_cast<double>(n_hi)));
       t = std::min(0.95, std::max(0.05, t));
@@ -98,8 +98,10 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
     const int side = count(r) >= N ? -1 : 1;
     same_side = side == last_side ? same_side + 1 : 1;
     last_side = side;
-    if (side < 0) lo = mid, n_lo = count(r);
-    else hi = mid, n_hi = count(r);
+    if (side < 0)
+      lo = mid, n_lo = count(r);
+    else
+      hi = mid, n_hi = count(r);
     if (better(r)) best = std::move(r);
   }
   const bool missed = std::llabs(count(best) - N) > tol;

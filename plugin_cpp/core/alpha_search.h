@@ -2,7 +2,8 @@
 // points. Tenbrinck et al. (2019) set alpha by hand; a user asking for N points needs the inverse.
 // The number of parts falls (not necessarily strictly) as alpha grows: a larger alpha prices every
 // jump higher, so fewer splits pay off. So alpha is bracketed by factors of 8 from the first
-// guess, then narrowed by regula falsi on log count vs log alpha (safeguarded by bisection), until
+// guess, then bisected in log alpha (l0) or narrowed by regula falsi on log count vs log alpha
+// (safeguarded by bisection; the l1 / TV / l2 variants, AlphaSearchOptions::secant), until
 // |count - N| <= floor(tolerance * N). The graph is built once by the caller; every solve is a
 // full, deterministic Cut Pursuit run on it. A missed target is said in result.message with the
 // two neighbouring counts.
@@ -32,10 +33,14 @@ struct AlphaSearchOptions {
   /// The fewest points any alpha gives: the connected components of the graph (parts never
   /// span two; isolated points, e.g. mesh vertices in no triangle, are components of their own).
   long long min_count = 1;
-  int max_solves = 30;      ///< solves at most (the best one found is returned, and message says so)
+  int max_solves = 60;      ///< solves at most (the best one found is returned, and message says so)
   /// The bisection stops when hi / lo <= 1 + alpha_precision: below that the count changes by
   /// jumps that a finer alpha does not resolve.
   double alpha_precision = 1e-6;
+  /// Regula falsi on log count vs log alpha inside the bracket, and the bracket's ends moved
+  /// along while bracketing; false: plain bisection from the first guess (the l0 slice's
+  /// recorded search, kept bit for bit).
+  bool secant = false;
 };
 
 /// The search for opt.target_points on graph g: target, tolerance, first guess alpha and the

@@ -152,7 +152,10 @@ CutPursuitResult sparsify_unscaled(const MatrixXdR& P, const MatrixX3iR& F, cons
       r.energy.push_back(cut_pursuit_energy(P, f, g, o, r.scale));
     };
     if (opt.l0.target_points > 0) {
-      res = search_alpha_for_count(P.rows(), alpha_search_options(opt.l0, g), solve, progress, adjust);
+      AlphaSearchOptions so = alpha_search_options(opt.l0, g);
+      so.secant = true;   // the count jumps with alpha: fewer solves than bisection
+      so.max_solves = 30;  // each solve is a full Cut Pursuit run: the nearest is returned, said in message
+      res = search_alpha_for_count(P.rows(), so, solve, progress, adjust);
     } else {
       res = solve(opt.l0.alpha, progress);
       res.alpha = opt.l0.alpha;
