@@ -52,8 +52,11 @@ struct CutPursuitOptions {
   /// Relative energy change that stops the reduced solves of the early rounds, whose solutions
   /// only steer the next cut: used until the cuts first stop (or a round does not lower J),
   /// then the current partition is re-solved to pd_tolerance and the rounds go on with it, so
-  /// that the stopping test and the result are those of pd_tolerance. <= pd_tolerance: off.
-  double pd_tolerance_early = 1e-3;
+  /// that the stopping test and the result are those of pd_tolerance. <= pd_tolerance (the
+  /// default, 0): off. Off by default: 1e-3 was 10 % faster on the dragon at alpha 30 but 9 %
+  /// slower on the bunny and 2.3x slower on the dragon at alpha 10 (the inexact values
+  /// over-split: 26 rounds instead of 12; docs/benchmarks_cut_pursuit.md, section 2c).
+  double pd_tolerance_early = 0;
   /// ReducedProblemOptions::energy_every of the reduced solves.
   int pd_energy_every = 10;
   bool debias = false;       ///< Section 4.5: return the part means (a final solve with beta = 0)

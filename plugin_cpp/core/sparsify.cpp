@@ -155,6 +155,9 @@ CutPursuitResult sparsify_unscaled(const MatrixXdR& P, const MatrixX3iR& F, cons
       AlphaSearchOptions so = alpha_search_options(opt.l0, g);
       so.secant = true;   // the count jumps with alpha: fewer solves than bisection
       so.max_solves = 30;  // each solve is a full Cut Pursuit run: the nearest is returned, said in message
+      // A bracket narrower than 0.1 % in alpha whose counts still straddle the 1 % window is a
+      // jump (count ~ alpha^-s moves by s * 0.1 % there): stop, and adjust the result above.
+      so.alpha_precision = 1e-3;
       res = search_alpha_for_count(P.rows(), so, solve, progress, adjust);
     } else {
       res = solve(opt.l0.alpha, progress);
