@@ -21,6 +21,8 @@ class SparsifyResult:
     target_reached: bool
     seconds_graph: float
     seconds_solve: float
+    adjusted_from: int
+    message: str
 
 def sparsify(points: ArrayLike, *, alpha: float = 1.0, k: int = 8, max_iterations: int = 50, target_points: int = 0, representative: str = 'mean', merge: bool = True, split_alpha_ratio: float = 1.0, regularization: str = 'l0', reduced: str = 'mean', beta: float = 1.0, solver: str = 'ppd', debias: bool = False, graph: str = 'knn', color_by_component: bool = False, faces: Optional[ArrayLike] = None, threads: int = 0, progress: Progress = None) -> SparsifyResult: ...
 
