@@ -62,6 +62,7 @@ struct CutPursuitResult {
   long long adjusted_from = 0; ///< > 0: the count jumped across the target as alpha varied, and
                                ///< the result with this many points was merged down to it
                                ///< (alpha_search.h); its last energy is then the merged one's
+                               ///< (the merge counts as one more iteration)
   std::string message;         ///< with a target count: empty, or why it was missed / adjusted
                                ///< (the two neighbouring counts and their alphas)
   double seconds_graph = 0, seconds_solve = 0;

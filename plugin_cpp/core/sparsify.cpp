@@ -134,7 +134,8 @@ CutPursuitResult sparsify_unscaled(const MatrixXdR& P, const MatrixX3iR& F, cons
     };
     // When the count jumps across the target as alpha varies: merge the adjacent parts of the
     // nearest result above it with the closest values (Ward's cost on the values, part_merge.h)
-    // down to the target; its energy J is appended (higher than the converged one).
+    // down to the target; its energy J is appended (higher than the converged one) and the merge
+    // counts as one more iteration, so that energy keeps iterations + 1 entries.
     auto adjust = [&](CutPursuitResult& r, long long target, Progress* pr) {
       MatrixXdR f(P.rows(), P.cols());
       for (Eigen::Index u = 0; u < P.rows(); ++u) f.row(u) = r.points.row(r.labels[u]);
@@ -150,6 +151,7 @@ CutPursuitResult sparsify_unscaled(const MatrixXdR& P, const MatrixX3iR& F, cons
       o.alpha = r.alpha;
       o.beta = ratio * r.alpha;
       r.energy.push_back(cut_pursuit_energy(P, f, g, o, r.scale));
+      ++r.iterations;
     };
     if (opt.l0.target_points > 0) {
       AlphaSearchOptions so = alpha_search_options(opt.l0, g);
