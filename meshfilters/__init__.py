@@ -14,8 +14,13 @@ pymeshlab (the MeshLab plugin, or the numpy path when it cannot load)::
 import os
 
 # OpenMP threads that spin while waiting slow everything down 3-80x on a loaded machine (measured
-# here with 2 threads on 2 busy cores); sleeping costs little. Set before the core loads OpenMP;
-# an OMP_WAIT_POLICY of your own wins.
+# here with 2 threads on 2 busy cores), but sleeping at once makes every short parallel region pay
+# a wake-up: w-HO on fandisk with 2 threads took 0.36 s against 0.26 s with one. A short spin
+# (GOMP_SPINCOUNT 30000, ~0.3 ms) before sleeping gets both: 2 threads 0.19-0.24 s idle, and under
+# two busy processes 0.40 s against 0.57 s passive (docs/benchmarks_denoise.md). Set before the
+# core loads OpenMP; an OMP_WAIT_POLICY or GOMP_SPINCOUNT of your own wins.
+if "OMP_WAIT_POLICY" not in os.environ and "GOMP_SPINCOUNT" not in os.environ:
+    os.environ["GOMP_SPINCOUNT"] = "30000"
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 from ._core import Cancelled, InsufficientMemory, MeshFilterError  # noqa: E402

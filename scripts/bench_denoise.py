@@ -240,8 +240,9 @@ def print_tables(args, rows, settings, times, fig3):
     if times:
         print(f"\n## Time of ours: wall seconds, best over seeds 1..{args.timing_seeds} "
               f"(child processes; the machine is shared: see the load average below)\n")
-        print("Wall seconds with the default OpenMP wait policy and with OMP_WAIT_POLICY=PASSIVE; CPU: the "
-              "process's CPU seconds of the 1-thread run (less sensitive to the other processes' load).\n")
+        print("Wall seconds with meshfilters' default OpenMP waiting (GOMP_SPINCOUNT 30000: spin ~0.3 ms, then "
+              "sleep) and with OMP_WAIT_POLICY=PASSIVE alone (sleep at once); CPU: the process's CPU seconds of "
+              "the 1-thread run (less sensitive to the other processes' load).\n")
         print("| mesh | method | 1 thread | 2 threads | 1 thread, PASSIVE | 2 threads, PASSIVE | CPU s, 1 thread | "
               "paper (C++) | paper / ours (best wall) | paper / ours (CPU) |")
         print("|---|---|---|---|---|---|---|---|---|---|")
