@@ -69,6 +69,9 @@ def run(args) -> int:
                "converged": r.converged, "energy": float(r.energy[-1]),
                "seconds": round(r.seconds_graph + r.seconds_solve, 4), "alpha": r.alpha, "beta": r.beta, "solves": r.solves,
                "target_reached": r.target_reached}
+    message = getattr(r, "message", "")  # why a target was missed or merged down (octree: none)
+    if message:
+        summary["message"] = message
     if args.json:
         print(json.dumps(summary))
     else:
@@ -78,4 +81,6 @@ def run(args) -> int:
         if r.solves > 1:
             print(f"target_points: alpha = {r.alpha:.6g} found in {r.solves} solves"
                   + ("" if r.target_reached else " (the target was not reached within 1 %)"))
+        if message:
+            print(f"target_points: {message}")
     return 0

@@ -1,6 +1,7 @@
 """The command line: --help, sparsify on files, exit codes and messages for bad input."""
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -60,3 +61,20 @@ def test_sparsify_errors_exit_2(tmp_path, args, message):
     assert r.returncode == 2
     assert message in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "out.ply").exists()
+
+
+def test_sparsify_says_why_a_target_was_merged_down(tmp_path):
+    # 12 points in three clumps: the count jumps from 7 to 1 parts as alpha grows, so the result
+    # with 7 parts is merged down to 5; the CLI passes on the result's message with both counts.
+    from meshfilters.meshio import save_mesh
+
+    P = np.array([[0.0, 0.3, -0.27], [-0.89, -0.45, -0.99], [0.06, 1.34, -0.49], [-0.62, 0.49, 0.36],
+                  [0.11, -0.93, -0.03], [0.7, -1.34, -0.46], [-1.9, -1.29, -1.84], [-0.24, -1.27, 0.27],
+                  [0.16, -0.19, -2.52], [-0.54, -0.05, 0.11], [-1.53, -0.48, -0.98], [-0.81, 1.06, -0.81]])
+    save_mesh(tmp_path / "in.ply", P)
+    args = ("sparsify", tmp_path / "in.ply", tmp_path / "out.ply", "--target-points", "5", "--regularization", "tv")
+    summary = json.loads(cli(*args, "--json", check=True).stdout)
+    assert summary["points"] == 5 and summary["target_reached"]
+    assert "merged down to 5" in summary["message"] and "gives 7 points" in summary["message"]
+    text = cli(*args, check=True).stdout
+    assert "target_points: target 5 points not reached" in text and "merged down to 5" in text
