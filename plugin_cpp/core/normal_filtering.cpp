@@ -331,6 +331,39 @@ double high_order_energy(const FaceOperators& op, const Field3& N, const Field3&
   return alm_energy(1, pb, N, Nin, alpha, dynamic_weights);
 }
 
+namespace {
+
+// What every ALM normal filter starts from: the mesh in units of its mean edge length h, its
+// operators and its face normals.
+struct Prepared {
+  double h = 1;
+  MatrixXdR Vn;
+  FaceOperators op;
+  Field3 Nin;
+};
+
+Prepared prepare(const MatrixXdR& V, const MatrixX3iR& F, Progress* progress) {
+  Prepared p;
+  p.Vn = normalised_vertices(V, F, &p.h);
+  if (progress) progress->report(0, "difference operators", true);
+  p.op = face_operators(p.Vn, F);
+  p.Nin = face_normals(p.Vn, F);
+  return p;
+}
+
+// Algorithm 1 on problem pb with the options' parameters; the result's scale is h.
+template <class O>
+NormalFilterResult solve(const AlmProblem& pb, const Prepared& p, const O& opt, bool dynamic_weights,
+                         Progress* progress, const char* who) {
+  NormalFilterResult res = run_alm(pb, p.Nin, opt.alpha, opt.r_p, dynamic_weights, opt.max_iterations, opt.eps,
+                                   opt.cg_iterations, opt.cg_tolerance,
+                                   opt.threads > 0 ? opt.threads : omp_get_max_threads(), progress, who);
+  res.scale = p.h;
+  return res;
+}
+
+}  // namespace
+
 NormalFilterResult high_order_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F, const HighOrderOptions& opt,
                                                Progress* progress) {
   opt.validate();
@@ -343,28 +376,17 @@ NormalFilterResult high_order_normal_filtering(const MatrixXdR& V, const MatrixX
   mesh_topology(V, F, "high-order normal filtering");  // clear messages before any work
   require_memory(denoise_memory_estimate(V.rows(), F.rows(), false), "high-order normal filtering",
                  "simplify the mesh first (pymeshlab: meshing_decimation_quadric_edge_collapse)");
-  double h = 1;
-  const MatrixXdR Vn = normalised_vertices(V, F, &h);
-  if (progress) progress->report(0, "difference operators", true);
-  const FaceOperators op = face_operators(Vn, F);
-  const Field3 Nin = face_normals(Vn, F);
-  AlmProblem pb{&op.grad2, op.line_length, &op.grad2, op.area};
-  NormalFilterResult res = run_alm(pb, Nin, opt.alpha, opt.r_p, opt.dynamic_weights, opt.max_iterations, opt.eps,
-                                   opt.cg_iterations, opt.cg_tolerance,
-                                   opt.threads > 0 ? opt.threads : omp_get_max_threads(), progress, "high-order normal filtering");
-  res.scale = h;
-  return res;
+  const Prepared p = prepare(V, F, progress);
+  const AlmProblem pb{&p.op.grad2, p.op.line_length, &p.op.grad2, p.op.area};
+  return solve(pb, p, opt, opt.dynamic_weights, progress, "high-order normal filtering");
 }
 
 NormalFilterResult laplacian_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F, const LaplacianOptions& opt,
                                               Progress* progress) {
   opt.validate();
   mesh_topology(V, F, "l1-Laplacian normal filtering");
-  double h = 1;
-  const MatrixXdR Vn = normalised_vertices(V, F, &h);
-  if (progress) progress->report(0, "difference operators", true);
-  const FaceOperators op = face_operators(Vn, F);
-  const Field3 Nin = face_normals(Vn, F);
+  const Prepared p = prepare(V, F, progress);
+  const FaceOperators& op = p.op;
   // Weights of (32): sum over the face neighbours of (N_tau - N_tau_j), an unweighted Laplacian.
   SparseMatrixR U(op.num_faces(), op.num_faces());
   {
@@ -378,30 +400,18 @@ NormalFilterResult laplacian_normal_filtering(const MatrixXdR& V, const MatrixX3
       }
     U.setFromTriplets(t.begin(), t.end());
   }
-  AlmProblem pb{&op.laplacian, op.area, &U, op.area};
-  NormalFilterResult res = run_alm(pb, Nin, opt.alpha, opt.r_p, opt.dynamic_weights, opt.max_iterations, opt.eps,
-                                   opt.cg_iterations, opt.cg_tolerance,
-                                   opt.threads > 0 ? opt.threads : omp_get_max_threads(), progress, "l1-Laplacian normal filtering");
-  res.scale = h;
-  return res;
+  const AlmProblem pb{&op.laplacian, op.area, &U, op.area};
+  return solve(pb, p, opt, opt.dynamic_weights, progress, "l1-Laplacian normal filtering");
 }
 
 NormalFilterResult tv_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F, const TvOptions& opt,
                                        Progress* progress) {
   opt.validate();
   mesh_topology(V, F, "TV normal filtering");
-  double h = 1;
-  const MatrixXdR Vn = normalised_vertices(V, F, &h);
-  if (progress) progress->report(0, "difference operators", true);
-  const FaceOperators op = face_operators(Vn, F);
-  const Field3 Nin = face_normals(Vn, F);
+  const Prepared p = prepare(V, F, progress);
   // [64]: the jump operator (5) with the edge lengths as the measure; no reweighting.
-  AlmProblem pb{&op.grad, op.edge_length, &op.grad, op.area};
-  NormalFilterResult res = run_alm(pb, Nin, opt.alpha, opt.r_p, false, opt.max_iterations, opt.eps, opt.cg_iterations,
-                                   opt.cg_tolerance, opt.threads > 0 ? opt.threads : omp_get_max_threads(), progress,
-                                   "TV normal filtering");
-  res.scale = h;
-  return res;
+  const AlmProblem pb{&p.op.grad, p.op.edge_length, &p.op.grad, p.op.area};
+  return solve(pb, p, opt, false, progress, "TV normal filtering");
 }
 
 }  // namespace mf
