@@ -621,6 +621,29 @@ def meshes(draw, door: str, bad: frozenset = frozenset(DIMENSIONS)):
     return V, F, notes, how, (k if form == "mesh" else None)
 
 
+# Forms of a valid #rows by d float array that the numpy door must accept as they are.
+_ARRAY_FORMS = ("list", "float32", "int", "fortran", "strided", "readonly")
+
+
+def _array_form(form: str, A: np.ndarray):
+    if form == "list":
+        return A.tolist()
+    with np.errstate(all="ignore"):
+        if form == "float32":
+            return A.astype(np.float32)
+        if form == "int":
+            return np.nan_to_num(np.round(A * 10), nan=0, posinf=0, neginf=0).clip(-2**31, 2**31 - 1).astype(np.int32)
+    if form == "fortran":
+        return np.asfortranarray(A)
+    if form == "strided":
+        big = np.zeros((len(A), 2 * A.shape[1]))
+        big[:, ::2] = A
+        return big[:, ::2]
+    A = A.copy()  # readonly
+    A.flags.writeable = False
+    return A
+
+
 def _odd_mesh_containers(draw, rng, V, F, broken: bool):
     """numpy door: the arrays in the forms users hand over (lists, other dtypes, wrong shapes)."""
     fine = ["plain"] * 14 + ["V_list", "V_float32", "V_fortran", "V_strided", "V_readonly", "F_list", "F_float",
@@ -629,23 +652,8 @@ def _odd_mesh_containers(draw, rng, V, F, broken: bool):
            "F_bool", "F_nan", "F_strings"]
     choice = draw(st.sampled_from(fine + odd * 2 if broken else fine))
     notes: tuple = ()
-    if choice == "V_list":
-        V = V.tolist()
-    elif choice == "V_float32":
-        with np.errstate(all="ignore"):
-            V = V.astype(np.float32)
-    elif choice == "V_int":
-        with np.errstate(all="ignore"):
-            V = np.nan_to_num(np.round(V * 10), nan=0, posinf=0, neginf=0).clip(-2**31, 2**31 - 1).astype(np.int32)
-    elif choice == "V_fortran":
-        V = np.asfortranarray(V)
-    elif choice == "V_strided":
-        big = np.zeros((len(V), 6))
-        big[:, ::2] = V
-        V = big[:, ::2]
-    elif choice == "V_readonly":
-        V = V.copy()
-        V.flags.writeable = False
+    if choice[2:] in _ARRAY_FORMS and choice.startswith("V_"):
+        V = _array_form(choice[2:], V)
     elif choice in ("V_2cols", "V_4cols"):
         V = V[:, :2] if choice == "V_2cols" else np.column_stack([V, np.ones(len(V))])
         notes = ("V_columns",)
@@ -758,23 +766,8 @@ def _odd_cloud_containers(draw, rng, P, broken: bool):
     odd = ["1d", "3d", "strings", "none", "ragged", "mesh_tuple", "complex", "object"]
     choice = draw(st.sampled_from(fine + odd * 2 if broken else fine))
     notes: tuple = ()
-    if choice == "list":
-        P = P.tolist()
-    elif choice == "float32":
-        with np.errstate(all="ignore"):
-            P = P.astype(np.float32)
-    elif choice == "int":
-        with np.errstate(all="ignore"):
-            P = np.nan_to_num(np.round(P * 10), nan=0, posinf=0, neginf=0).clip(-2**31, 2**31 - 1).astype(np.int32)
-    elif choice == "fortran":
-        P = np.asfortranarray(P)
-    elif choice == "strided" and P.shape[1]:
-        big = np.zeros((len(P), 2 * P.shape[1]))
-        big[:, ::2] = P
-        P = big[:, ::2]
-    elif choice == "readonly":
-        P = P.copy()
-        P.flags.writeable = False
+    if choice in _ARRAY_FORMS and (choice != "strided" or P.shape[1]):
+        P = _array_form(choice, P)
     elif choice == "1d":
         P, notes = P.ravel(), ("points_ndim",)
     elif choice == "3d":
