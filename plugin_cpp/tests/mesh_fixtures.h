@@ -1,5 +1,5 @@
 // Small meshes generated in code for the denoising tests: closed, with boundary, irregular,
-// several components.
+// several components; and a point cloud for the Cut Pursuit tests.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -160,6 +160,19 @@ inline TestMesh cube(int n) {
   for (size_t i = 0; i < P.size(); ++i) m.V.row(i) = P[i];
   for (size_t f = 0; f < T.size(); ++f) m.F.row(f) = T[f];
   return m;
+}
+
+/// n points on a wavy sheet with a step (z = sin(a)/2 + 0.3 [a > 0] + noise): parts of every size.
+inline mf::MatrixXdR wavy_step_cloud(int n, unsigned seed, double noise = 0.02) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> N;
+  std::uniform_real_distribution<double> U(-1, 1);
+  mf::MatrixXdR P(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double a = 3 * U(rng), b = 2 * U(rng);
+    P.row(i) << a, b, 0.5 * std::sin(a) + (a > 0 ? 0.3 : 0.0) + noise * N(rng);
+  }
+  return P;
 }
 
 }  // namespace mf_test

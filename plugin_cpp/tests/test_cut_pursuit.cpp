@@ -7,6 +7,7 @@
 
 #include "cut_pursuit.h"
 #include "direct_ppd.h"
+#include "mesh_fixtures.h"
 
 using mf::CutPursuitOptions;
 using mf::MatrixXdR;
@@ -15,17 +16,7 @@ using mf::ReducedRegularizer;
 
 namespace {
 
-MatrixXdR cloud(int n, unsigned seed, double noise = 0.02) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> N;
-  std::uniform_real_distribution<double> U(-1, 1);
-  MatrixXdR P(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const double a = 3 * U(rng), b = 2 * U(rng);
-    P.row(i) << a, b, 0.5 * std::sin(a) + (a > 0 ? 0.3 : 0.0) + noise * N(rng);
-  }
-  return P;
-}
+MatrixXdR cloud(int n, unsigned seed, double noise = 0.02) { return mf_test::wavy_step_cloud(n, seed, noise); }
 
 double mean_distance_to_centroid(const MatrixXdR& Q, const std::vector<int>* sizes = nullptr) {
   // Weighted by part sizes when given: the volume the output represents.

@@ -21,18 +21,7 @@ using mf::SparsifyRegularization;
 
 namespace {
 
-// A wavy sheet with a step, as in test_cut_pursuit.cpp: parts of every size.
-MatrixXdR cloud(int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> N;
-  std::uniform_real_distribution<double> U(-1, 1);
-  MatrixXdR P(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const double a = 3 * U(rng), b = 2 * U(rng);
-    P.row(i) << a, b, 0.5 * std::sin(a) + (a > 0 ? 0.3 : 0.0) + 0.02 * N(rng);
-  }
-  return P;
-}
+MatrixXdR cloud(int n, unsigned seed) { return mf_test::wavy_step_cloud(n, seed); }
 
 SparsifyOptions variant(SparsifyRegularization R, SparsifyReduced Q, long long target) {
   SparsifyOptions o;
