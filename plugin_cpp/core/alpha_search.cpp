@@ -3,10 +3,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
 namespace mf {
+namespace {
+// alpha in messages: std::to_string prints 6 decimals, so 6e-10 would read 0.000000.
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+}  // namespace
 
 AlphaSearchOptions alpha_search_options(const CutPursuitL0Options& opt, const Graph& g) {
   AlphaSearchOptions s;
@@ -73,7 +82,7 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
     if (better(r)) best = std::move(r);
   }
   require(n_lo >= N - tol, "target_points (" + std::to_string(N) + ") is above the number of distinct points (" +
-                               std::to_string(n_lo) + " at alpha = " + std::to_string(lo) +
+                               std::to_string(n_lo) + " at alpha = " + num(lo) +
                                "); ask for fewer points");
   while (n_hi > N && n_hi > opt.min_count && solves < opt.max_solves && hi < 1e15) {
     if (opt.secant) lo = hi, n_lo = n_hi;  // too many points: the lower end of the bracket
@@ -107,9 +116,9 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
   const bool missed = std::llabs(count(best) - N) > tol;
   if (missed) {
     // The two neighbouring counts: the nearest above (or at) and below the target.
-    best.message = "target " + std::to_string(N) + " points not reached within " + std::to_string(tol) +
-                   " after " + std::to_string(solves) + " solves: alpha " + std::to_string(lo) + " gives " +
-                   std::to_string(n_lo) + " points, alpha " + std::to_string(hi) + " gives " + std::to_string(n_hi) +
+    best.message = "target " + std::to_string(N) + " points not reached within +-" + std::to_string(tol) +
+                   " after " + std::to_string(solves) + " solves: alpha " + num(lo) + " gives " +
+                   std::to_string(n_lo) + " points, alpha " + num(hi) + " gives " + std::to_string(n_hi) +
                    (solves >= opt.max_solves ? " (solve cap reached)" : " (the count jumps across the target)");
   }
   if (missed && adjust && above.points.rows() > 0) {
@@ -117,7 +126,7 @@ CutPursuitResult search_alpha_for_count(long long num_points, const AlphaSearchO
     adjust(above, N, progress ? &relay : nullptr);
     if (std::llabs(count(above) - N) <= tol) {
       above.message = best.message + "; the result with " + std::to_string(from) + " points (alpha " +
-                      std::to_string(above.alpha) + ") was merged down to " + std::to_string(count(above));
+                      num(above.alpha) + ") was merged down to " + std::to_string(count(above));
       best = std::move(above);
       best.adjusted_from = from;
     }

@@ -86,6 +86,18 @@ TEST(AlphaSearch, ReportsAnUnreachableTargetAndRefusesTooManyPoints) {
   EXPECT_TRUE(count(r) == 100 || count(r) == 50);
   // The bracket closes on the jump (alpha within alpha_precision) long before max_solves.
   EXPECT_LT(r.solves, 40);
+  // The message names the alphas around the jump readably, also when they are tiny (%g, not
+  // std::to_string's 6 decimals, which printed 0.000000 for both).
+  const mf::SolveAtAlpha tiny = [](double alpha, mf::Progress*) {
+    CutPursuitResult t;
+    t.points = MatrixXdR::Zero(alpha < 8.17e-10 ? 100 : 50, 1);
+    return t;
+  };
+  const CutPursuitResult rt = mf::search_alpha_for_count(1000, o, tiny);
+  EXPECT_FALSE(rt.target_reached);
+  EXPECT_NE(rt.message.find("alpha 8.17e-10 gives 100 points, alpha 8.17e-10 gives 50"), std::string::npos)
+      << rt.message;
+  EXPECT_EQ(rt.message.find("0.000000"), std::string::npos) << rt.message;
   o.target = 500;  // the solver never gives more than 100
   EXPECT_THROW(mf::search_alpha_for_count(1000, o, step), std::invalid_argument);
   o.target = 1001;
