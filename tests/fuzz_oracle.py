@@ -70,15 +70,10 @@ class Known:
 
 
 #: Failures found by the fuzzer and not fixed (tests/test_fuzz.py keeps one reproducer of each as
-#: an xfail(strict=True) regression test). The ten others it found are fixed; their reproducers
-#: are ordinary regression tests now.
-KNOWN: list[Known] = [
-    Known("target-search-slow", "Cut Pursuit with target_points and a reduced problem other than mean "
-          "(reduced = l2 / l1 / tv) on ~100 points in a few well-separated clusters can take 5 to 20 s CPU: "
-          "the search scales beta with alpha, the count jumps (e.g. from 4 to 55 parts) so the bisection runs "
-          "to its precision (~36 solves), and each solve at alpha = beta ~ 1e-8 takes a fraction of a second; "
-          "the fuzzer's per-case timeout calls it a hang", None, r"^hang: ", params=("target_points", "reduced")),
-]
+#: an xfail(strict=True) regression test). None now: the eleven it found are fixed and their
+#: reproducers are ordinary regression tests (the last, target-search-slow: a target count with a
+#: tv reduced problem on ~100 clustered points took ~10 s; 0.1 s since the PPD steps scale with beta).
+KNOWN: list[Known] = []
 
 
 def _known(case: Case, v: Verdict) -> str:

@@ -236,7 +236,7 @@ REGRESSIONS = [
                                                 reference=(np.array([[100.0, 100, 100], [101, 100, 100], [100, 101, 100]]),
                                                            np.array([[2, 1, 0]]))), None),
     ("target-search-slow", Case(CP, "numpy", _clusters(4), params={"k": 54, "target_points": 30, "reduced": "tv"},
-                                threads=1), "target-search-slow"),
+                                threads=1), None),
     ("complex-points", Case(CP, "numpy", _P + 1j, notes=("points_complex",)), None),
     ("cut-pursuit-energy-length", Case(CP, "numpy", np.outer(_rng.normal(size=18), _rng.normal(size=3)),
                                        params={"regularization": "l2", "k": 1}), None),

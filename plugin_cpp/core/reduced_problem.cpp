@@ -242,6 +242,14 @@ ReducedSolveStats solve_reduced(const ReducedGraph& rg, const ReducedProblemOpti
                      : 1.0 / (ka * (std::pow(rg.size[rg.src[e]], -0.5 * a) + std::pow(rg.size[rg.dst[e]], -0.5 * a)));
     }
   }
+  if (opt.solver == ReducedSolver::PPD && beta < 1) {
+    // The steps above are those of K alone; with a small beta the dual ball (radius beta) pins y
+    // and the primal creeps to the data term at the rate tau |A| (thousands of iterations at
+    // beta ~ 1e-9). The steps of beta K (tau / beta, sigma beta: same product, so the same
+    // convergence guarantee) move it at once. beta >= 1 keeps the steps of K.
+    for (int A = 0; A < m; ++A) tau[A] /= beta;
+    for (long long e = 0; e < M; ++e) sigma[e] *= beta;
+  }
   MatrixXdR y = dual && dual->rows() == M && dual->cols() == d ? *dual : MatrixXdR::Zero(M, d);
   MatrixXdR cbar = c, best = c;
   double e_prev = energy(c), e_best = e_prev;

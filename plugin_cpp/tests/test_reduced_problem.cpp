@@ -257,6 +257,35 @@ TEST(ReducedProblem, PpdNeedsFewerIterationsThanPd) {
   }
 }
 
+TEST(ReducedProblem, PpdIsFastAtSmallBeta) {
+  // A target-count search tries alpha = beta down to ~1e-9. With the steps of K alone the dual
+  // ball (radius beta) pinned y and the primal crept to the means at the rate tau |A|: 5,000
+  // iterations per solve (the fuzzer's target-search-slow). With the steps of beta K it takes a
+  // few tens, to the energy that a long PD run certifies.
+  Problem pr = make_problem(500, 4, 8);
+  for (auto pq : {std::pair{1.0, 1.0}, {1.0, 2.0}, {2.0, 2.0}}) {
+    mf::ReducedGraph rg = mf::build_reduced_graph(pr.X, pr.g, pr.part, pr.m, powered(pr.g, pq.first));
+    for (double beta : {1e-3, 1e-9}) {
+      mf::ReducedProblemOptions o;
+      o.p = pq.first, o.q = pq.second, o.beta = beta, o.threads = 1;
+      MatrixXdR start(pr.m, 3);
+      for (int a = 0; a < pr.m; ++a) start.row(a) = rg.mean(a) + Eigen::RowVector3d(0.5, -0.3, 0.2);  // off the means
+      MatrixXdR c = start, c_pd = start;
+      const auto ppd = mf::solve_reduced(rg, o, c);
+      o.solver = mf::ReducedSolver::PD, o.tolerance = 1e-14, o.max_iterations = 200000;
+      const auto pd = mf::solve_reduced(rg, o, c_pd);
+      std::printf("p %g q %g beta %g: PPD %d its E %.15g, PD %d its E %.15g\n", o.p, o.q, beta, ppd.iterations,
+                  ppd.energy, pd.iterations, pd.energy);
+      EXPECT_TRUE(ppd.converged);
+      // 500-830 iterations with the steps of K alone (both betas); 2-223 now.
+      EXPECT_LE(ppd.iterations, beta < 1e-6 ? 10 : 250) << "p " << o.p << " q " << o.q << " beta " << beta;
+      // The paper's stopping rule (relative change 1e-5) leaves l1 at beta 1e-3 ~1e-3 above the
+      // optimum (546 iterations and 6.5e-4 with the steps of K); at beta 1e-9 it is exact.
+      EXPECT_LE(ppd.energy, pd.energy * (1 + (beta < 1e-6 ? 1e-9 : 2e-3))) << "p " << o.p << " q " << o.q << " beta " << beta;
+    }
+  }
+}
+
 TEST(ReducedProblem, BadOptionsThrow) {
   mf::ReducedProblemOptions o;
   o.p = 0.5;
