@@ -58,6 +58,9 @@ def main() -> int:
                     help="CutPursuitOptions::pd_tolerance_early (default: the library's; 0 = off)")
     ap.add_argument("--energy-every", type=int, default=None,
                     help="energy evaluated every M PD / PPD iterations, Cut Pursuit and direct (default: the library's)")
+    ap.add_argument("--direct-to-cp-energy", type=float, default=None, metavar="REL",
+                    help="with --direct: run the baseline again without its stopping rule until its energy is "
+                         "within REL of the l1 Cut Pursuit's (J <= J_cp (1 + REL))")
     ap.add_argument("--l0-target", type=int, default=0,
                     help="instead: weighted l0 Cut Pursuit (means, merge off, 1 thread) with alpha searched "
                          "for this many points, best of 3 (graph + solve), for the Table 2 comparison")
@@ -100,6 +103,8 @@ def main() -> int:
         cmd += ["--pd-tolerance-early", repr(args.pd_tolerance_early)]
     if args.energy_every is not None:
         cmd += ["--energy-every", str(args.energy_every)]
+    if args.direct_to_cp_energy is not None:
+        cmd += ["--direct-to-cp-energy", repr(args.direct_to_cp_energy)]
     cpu = "?"
     try:
         cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))

@@ -45,6 +45,7 @@ DirectPpdResult direct_ppd(const MatrixXdR& P, const Graph& g, const DirectPpdOp
   r.precond_a = opt.precond_a, r.tolerance = opt.tolerance, r.max_iterations = opt.max_iterations;
   r.threads = opt.threads;
   r.energy_every = opt.energy_every;
+  r.target_energy = opt.target_energy;
   MatrixXdR c = X;
   ReducedSolveStats st = solve_reduced(rg, r, c, progress);
   res.energy = st.energy;

@@ -4,6 +4,7 @@
 // 1e-3 of the domain size merged. The reference that shows what Cut Pursuit saves.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "graph.h"
@@ -20,6 +21,9 @@ struct DirectPpdOptions {
   double tolerance = 1e-5;      ///< relative energy change that stops the solver
   int max_iterations = 100000;
   int energy_every = 10;        ///< ReducedProblemOptions::energy_every (as Cut Pursuit's default)
+  /// Also stop once the energy is <= this (benchmarks: the time to reach a given accuracy, e.g.
+  /// Cut Pursuit's energy; with tolerance 0 only this and max_iterations stop it).
+  double target_energy = -std::numeric_limits<double>::infinity();
   double merge_radius = 1e-3;   ///< merge distance, relative to the bounding-box diagonal
   int threads = 0;
   void validate() const;

@@ -13,6 +13,8 @@
 //     --threads T        OpenMP threads (default 1: the load of a shared machine makes more noisy)
 //     --pd-tolerance-early T, --energy-every M   CutPursuitOptions::pd_tolerance_early, pd_energy_every
 //                        (M also for the direct baseline); default the library's
+//     --direct-to-cp-energy REL  with --direct: run the baseline once more, without its stopping
+//                        rule, until its energy is within REL of Cut Pursuit's (J <= J_cp (1 + REL))
 //   cloud.bin: int64 n, int64 d, then n*d doubles (row-major); scripts/bench_cut_pursuit.py
 //   writes them from the shared data and runs this program.
 #include <algorithm>
@@ -68,6 +70,7 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
   bool direct = false, merge_every_round = false;
   int threads = 1, energy_every = CutPursuitOptions{}.pd_energy_every;
   double tolerance_early = CutPursuitOptions{}.pd_tolerance_early;
+  double to_cp_energy = -1;  // < 0: off
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -87,6 +90,7 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
     else if (a == "--merge-every-round") merge_every_round = true;
     else if (a == "--pd-tolerance-early") tolerance_early = std::atof(next());
     else if (a == "--energy-every") energy_every = std::atoi(next());
+    else if (a == "--direct-to-cp-energy") to_cp_energy = std::atof(next());
     else throw std::invalid_argument("unknown option " + a);
   }
   if (l0_alpha < 0) l0_alpha = 3 * alpha;
@@ -159,6 +163,21 @@ static int markdown(const MatrixXdR& P, int argc, char** argv) {
                   name.c_str(), alpha, r.seconds, cp_ppd_l1, r.seconds / cp_ppd_l1, cpu, cp_cpu, cpu / cp_cpu,
                   cp_ppd_l1_J / r.energy,
                   cp_ppd_l1_J, r.energy, cp_ppd_l1_points, (long long)r.points.rows());
+    if (to_cp_energy >= 0 && cp_ppd_l1 > 0) {
+      // The same baseline run on until it is as good as Cut Pursuit: J <= J_cp (1 + rel).
+      d.tolerance = 0;
+      d.target_energy = cp_ppd_l1_J * (1 + to_cp_energy);
+      const std::clock_t c1 = std::clock();
+      auto r2 = direct_ppd(P, g, d);
+      const double cpu2 = double(std::clock() - c1) / CLOCKS_PER_SEC;
+      std::printf("| %s | direct PPD, l1, run to J_cp (1 + %g) | PPD | - | %g | %lld | - | 1 | %d | %d | %.2f | %.2f | %.8g | %s |\n",
+                  name.c_str(), to_cp_energy, alpha, (long long)r2.points.rows(), r2.iterations, r2.converged ? 0 : 1,
+                  r2.seconds, r2.seconds, r2.energy, r2.converged ? "reached" : "max iterations");
+      std::printf("<!-- RATIO-EQUAL-ENERGY %s alpha=%g: direct to J_cp (1 + %g) %.2f s / Cut Pursuit %.2f s = %.2fx "
+                  "(CPU %.2f s / %.2f s = %.2fx); %d iterations -->\n",
+                  name.c_str(), alpha, to_cp_energy, r2.seconds, cp_ppd_l1, r2.seconds / cp_ppd_l1, cpu2, cp_cpu,
+                  cpu2 / cp_cpu, r2.iterations);
+    }
   }
   std::printf("<!-- %s done, load average at end %s -->\n", name.c_str(), loadavg().c_str());
   return 0;
