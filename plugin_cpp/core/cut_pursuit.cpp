@@ -14,6 +14,7 @@
 #include "ball_projection.h"
 #include "graph_cut.h"
 #include "locality_order.h"
+#include "partition_rounds.h"
 
 namespace mf {
 namespace {
@@ -245,20 +246,8 @@ class Solver {
     if (!persistent_)
       for (Part& p : parts_) p.saturated = p.size() < 2;
     std::vector<int> active;
-    for (int c = 0; c < static_cast<int>(parts_.size()); ++c)
-      if (!parts_[c].saturated) active.push_back(c);
-    std::stable_sort(active.begin(), active.end(), [&](int a, int b) { return parts_[a].size() > parts_[b].size(); });
-    std::vector<Split> result(active.size());
-#pragma omp parallel num_threads(threads)
-    {
-      Workspace ws;
-#pragma omp for schedule(dynamic, 1)
-      for (long long j = 0; j < static_cast<long long>(active.size()); ++j) {
-        if (progress && progress->poll()) continue;
-        result[j] = split(active[j], ws);
-      }
-    }
-    if (progress) progress->check();
+    std::vector<Split> result = split_unsaturated<Workspace>(parts_, threads, progress, active,
+                                                             [&](int c, Workspace& ws) { return split(c, ws); });
     std::vector<int> slot(parts_.size(), -1);
     for (size_t j = 0; j < active.size(); ++j) slot[active[j]] = static_cast<int>(j);
     const int before = static_cast<int>(parts_.size());
@@ -275,16 +264,7 @@ class Solver {
         continue;
       }
       ++accepted;
-      const Part p = parts_[c];
-      count.assign(s.count + 1, 0);
-      for (int q : s.sub) ++count[q + 1];
-      for (int q = 0; q < s.count; ++q) count[q + 1] += count[q];
-      tmp.resize(p.size());
-      for (long long i = 0; i < p.size(); ++i) tmp[count[s.sub[i]]++] = perm_[p.begin + i];
-      std::copy(tmp.begin(), tmp.end(), perm_.begin() + p.begin);
-      long long b = p.begin;
-      for (int q = 0; q < s.count; ++q) {
-        const long long e = p.begin + count[q];
+      group_by_subpart(perm_, parts_[c].begin, s.sub, s.count, count, tmp, [&](int q, long long b, long long e) {
         const int id = q == 0 ? c : static_cast<int>(parts_.size());
         if (q == 0) {
           parts_[c] = Part{b, e, e - b < 2};
@@ -293,8 +273,7 @@ class Solver {
           parent.push_back(c);
         }
         relabel(id);
-        b = e;
-      }
+      });
     }
     // New parts start from their parent's value (the warm start of the reduced solve).
     from_.resize(parts_.size());

@@ -13,6 +13,7 @@
 #include "graph_cut.h"
 #include "locality_order.h"
 #include "part_merge.h"
+#include "partition_rounds.h"
 #include "two_means.h"
 
 namespace mf {
@@ -92,24 +93,9 @@ class Solver {
   int iterate(int threads, Progress* progress) {
     progress_ = progress;
     std::vector<int> active;
-    for (int c = 0; c < static_cast<int>(parts_.size()); ++c)
-      if (!parts_[c].saturated) active.push_back(c);
-    // Largest first for load balance; each result has its own slot, so the order is irrelevant.
-    std::stable_sort(active.begin(), active.end(),
-                     [&](int a, int b) { return parts_[a].size() > parts_[b].size(); });
-    std::vector<Split> result(active.size());
-#pragma omp parallel num_threads(threads)
-    {
-      Workspace ws;
-#pragma omp for schedule(dynamic, 1)
-      for (long long j = 0; j < static_cast<long long>(active.size()); ++j) {
-        if (progress && progress->poll()) continue;
-        result[j] = split(active[j], ws);
-      }
-    }
-    if (progress) progress->check();
-    // Apply in part order, so the numbering does not depend on the schedule: a split part keeps
-    // its id for its first piece, the others are appended.
+    std::vector<Split> result = split_unsaturated<Workspace>(parts_, threads, progress, active,
+                                                             [&](int c, Workspace& ws) { return split(c, ws); });
+    // Apply in part order: a split part keeps its id for its first piece, the others are appended.
     std::vector<int> slot(parts_.size(), -1);
     for (size_t j = 0; j < active.size(); ++j) slot[active[j]] = static_cast<int>(j);
     const int before = static_cast<int>(parts_.size());
@@ -125,22 +111,12 @@ class Solver {
       }
       ++accepted;
       cut_weight_ += s.delta_cut;
-      const Part p = parts_[c];
-      count.assign(s.count + 1, 0);
-      for (int q : s.sub) ++count[q + 1];
-      for (int q = 0; q < s.count; ++q) count[q + 1] += count[q];
-      tmp.resize(p.size());
-      for (long long i = 0; i < p.size(); ++i) tmp[count[s.sub[i]]++] = perm_[p.begin + i];
-      std::copy(tmp.begin(), tmp.end(), perm_.begin() + p.begin);
-      long long b = p.begin;
-      for (int q = 0; q < s.count; ++q) {
-        const long long e = p.begin + count[q];
+      group_by_subpart(perm_, parts_[c].begin, s.sub, s.count, count, tmp, [&](int q, long long b, long long e) {
         const int id = q == 0 ? c : static_cast<int>(parts_.size());
         if (q == 0) parts_[c] = Part{b, e, e - b < 2};
         else parts_.push_back(Part{b, e, e - b < 2});
         relabel(id);
-        b = e;
-      }
+      });
     }
     // Data terms of the changed parts (in parallel; each is a serial sum, so deterministic).
     data_.resize(parts_.size());
