@@ -599,12 +599,12 @@ CutPursuitResult cut_pursuit(const MatrixXdR& P, const Graph& g, const CutPursui
   CutPursuitResult res;
   res.scale = g.mean_edge_length;
   const long long n = P.rows();
-  const std::vector<int> order = locality_order(P);
+  // Work in Z-order (cache-friendly), on centred coordinates in units of the mean edge length.
   if (progress) progress->report(0, "cut pursuit, set-up", true);
-  const Graph h = permute_graph(g, order, progress);
-  const Eigen::RowVectorXd centre = P.colwise().mean();
-  MatrixXdR X(n, P.cols());
-  for (long long i = 0; i < n; ++i) X.row(i) = (P.row(order[i]) - centre) / res.scale;
+  const OrderedCloud oc = ordered_cloud(P, g, res.scale, progress);
+  const std::vector<int>& order = oc.order;
+  const Graph& h = oc.graph;
+  const MatrixXdR& X = oc.X;
   const int threads = thread_count(opt.threads);
   if (progress) progress->tick();
   Solver s(X, h, opt);
@@ -744,7 +744,7 @@ CutPursuitResult cut_pursuit(const MatrixXdR& P, const Graph& g, const CutPursui
       res.labels[u] = r;
     }
     res.points.row(r) = opt.debias ? Eigen::RowVectorXd(sum / static_cast<double>(p.size()))
-                                   : Eigen::RowVectorXd(c.row(first[r].second) * res.scale + centre);
+                                   : Eigen::RowVectorXd(c.row(first[r].second) * res.scale + oc.centre);
     res.sizes[r] = static_cast<int>(p.size());
   }
   if (opt.debias) st.energy_debiased = s.energy_of(s.means());

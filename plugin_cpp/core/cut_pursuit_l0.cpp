@@ -282,14 +282,12 @@ CutPursuitResult cut_pursuit_l0(const MatrixXdR& P, const Graph& g, const CutPur
   CutPursuitResult res;
   res.scale = g.mean_edge_length;
   const long long n = P.rows();
-  // Work in Z-order (cache-friendly), on centred coordinates in units of the mean edge length:
-  // alpha is then scale-invariant, and huge or tiny coordinates keep their precision.
-  const std::vector<int> order = locality_order(P);
+  // Work in Z-order (cache-friendly), on centred coordinates in units of the mean edge length.
   if (progress) progress->report(0, "cut pursuit, set-up", true);
-  const Graph h = permute_graph(g, order, progress);
-  const Eigen::RowVectorXd centre = P.colwise().mean();
-  MatrixXdR X(n, P.cols());
-  for (long long i = 0; i < n; ++i) X.row(i) = (P.row(order[i]) - centre) / res.scale;
+  const OrderedCloud oc = ordered_cloud(P, g, res.scale, progress);
+  const std::vector<int>& order = oc.order;
+  const Graph& h = oc.graph;
+  const MatrixXdR& X = oc.X;
   const int threads = thread_count(opt.threads);
   if (progress) progress->tick();
   Solver s(X, h, opt);

@@ -77,4 +77,14 @@ Graph permute_graph(const Graph& g, const std::vector<int>& order, Progress* pro
   return h;
 }
 
+OrderedCloud ordered_cloud(const MatrixXdR& P, const Graph& g, double scale, Progress* progress) {
+  OrderedCloud oc;
+  oc.order = locality_order(P);
+  oc.graph = permute_graph(g, oc.order, progress);
+  oc.centre = P.colwise().mean();
+  oc.X.resize(P.rows(), P.cols());
+  for (Eigen::Index i = 0; i < P.rows(); ++i) oc.X.row(i) = (P.row(oc.order[i]) - oc.centre) / scale;
+  return oc;
+}
+
 }  // namespace mf

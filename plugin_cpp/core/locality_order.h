@@ -1,6 +1,7 @@
 // Orders points so that neighbours in space are near in memory (Morton / Z-order).
 #pragma once
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "common.h"
@@ -15,5 +16,16 @@ std::vector<int> locality_order(const MatrixXdR& P);
 
 /// The graph with vertex order[i] renamed i (edge ids and weights kept).
 Graph permute_graph(const Graph& g, const std::vector<int>& order, Progress* progress = nullptr);
+
+/// The working copy both Cut Pursuit solvers run on: the points in locality order, centred and
+/// divided by `scale` (the graph's mean edge length: alpha is then scale-invariant, and huge or
+/// tiny coordinates keep their precision), and the graph renumbered to match.
+struct OrderedCloud {
+  std::vector<int> order;   ///< order[i]: the input row of working point i
+  Graph graph;              ///< g with vertex order[i] renamed i
+  Eigen::RowVectorXd centre;
+  MatrixXdR X;              ///< row i = (P.row(order[i]) - centre) / scale
+};
+OrderedCloud ordered_cloud(const MatrixXdR& P, const Graph& g, double scale, Progress* progress = nullptr);
 
 }  // namespace mf
