@@ -58,6 +58,18 @@ std::vector<ParamSpec> update_params(const VertexUpdateOptions& d) {
   };
 }
 
+/// The fields every denoising filter shares: a filter of a triangle mesh that changes it.
+FilterSpec mesh_filter(const char* name, const char* display,
+                       const char* category = "Smoothing, Fairing and Deformation", const char* kind = "apply") {
+  FilterSpec f;
+  f.name = name;
+  f.display = display;
+  f.category = category;
+  f.kind = kind;
+  f.needs_faces = true;
+  return f;
+}
+
 }  // namespace
 
 std::vector<FilterSpec> denoise_filter_specs() {
@@ -70,12 +82,7 @@ std::vector<FilterSpec> denoise_filter_specs() {
   const NoiseOptions noise{};
   std::vector<FilterSpec> out;
 
-  FilterSpec who;
-  who.name = "apply_coord_high_order_normal_denoising";
-  who.display = "High-Order Normal Denoising (w-HO)";
-  who.category = "Smoothing, Fairing and Deformation";
-  who.kind = "apply";
-  who.needs_faces = true;
+  FilterSpec who = mesh_filter("apply_coord_high_order_normal_denoising", "High-Order Normal Denoising (w-HO)");
   who.description =
       std::string("Denoises a triangle mesh in two stages: the face normals are filtered by second-order "
                   "regularisation with dynamic weights (model (20), augmented Lagrangian Algorithm 1), then the "
@@ -93,12 +100,7 @@ std::vector<FilterSpec> denoise_filter_specs() {
   nho.params = filter_params(ho, "model (20)");
   out.push_back(nho);
 
-  FilterSpec lp;
-  lp.name = "apply_coord_laplacian_normal_denoising";
-  lp.display = "l1-Laplacian Normal Denoising";
-  lp.category = "Smoothing, Fairing and Deformation";
-  lp.kind = "apply";
-  lp.needs_faces = true;
+  FilterSpec lp = mesh_filter("apply_coord_laplacian_normal_denoising", "l1-Laplacian Normal Denoising");
   lp.description = std::string("The paper's comparison model (32): face normals filtered by an l1 penalty on their "
                                "piecewise-constant Laplacian with dynamic weights, solved like Algorithm 1, then the "
                                "vertex update. Blurs sharp edges more than the high-order filter") + kPaper;
@@ -106,12 +108,7 @@ std::vector<FilterSpec> denoise_filter_specs() {
   for (auto& p : update_params(vu)) lp.params.push_back(p);
   out.push_back(lp);
 
-  FilterSpec tvs;
-  tvs.name = "apply_coord_tv_normal_denoising";
-  tvs.display = "TV Normal Denoising";
-  tvs.category = "Smoothing, Fairing and Deformation";
-  tvs.kind = "apply";
-  tvs.needs_faces = true;
+  FilterSpec tvs = mesh_filter("apply_coord_tv_normal_denoising", "TV Normal Denoising");
   tvs.description =
       "Total-variation normal filtering (Zhang, Wu, Zhang, Deng, \"Variational mesh denoising using total "
       "variation and piecewise constant function space\", IEEE TVCG 2015): the face normals minimise the "
@@ -123,12 +120,7 @@ std::vector<FilterSpec> denoise_filter_specs() {
   out.push_back(tvs);
 
   const BilateralOptions bil{};
-  FilterSpec bl;
-  bl.name = "apply_coord_bilateral_normal_denoising";
-  bl.display = "Bilateral Normal Denoising";
-  bl.category = "Smoothing, Fairing and Deformation";
-  bl.kind = "apply";
-  bl.needs_faces = true;
+  FilterSpec bl = mesh_filter("apply_coord_bilateral_normal_denoising", "Bilateral Normal Denoising");
   bl.description =
       "Bilateral normal filtering (Zheng, Fu, Au, Tai, \"Bilateral normal filtering for mesh denoising\", IEEE "
       "TVCG 2011; \"bw-Laplacian\" in Liu et al.): each face normal becomes the average of its neighbours' "
@@ -153,12 +145,7 @@ std::vector<FilterSpec> denoise_filter_specs() {
   out.push_back(bl);
 
   const L0DenoiseOptions l0{};
-  FilterSpec lz;
-  lz.name = "apply_coord_l0_denoising";
-  lz.display = "L0 Denoising";
-  lz.category = "Smoothing, Fairing and Deformation";
-  lz.kind = "apply";
-  lz.needs_faces = true;
+  FilterSpec lz = mesh_filter("apply_coord_l0_denoising", "L0 Denoising");
   lz.description =
       "Mesh denoising via l0 minimization (He and Schaefer, ACM TOG 2013): minimises |p - p_in|^2 + lambda |D p|_0 "
       "over the vertex positions p, D the area-based edge operator that vanishes where the two triangles of an edge "
@@ -188,12 +175,7 @@ std::vector<FilterSpec> denoise_filter_specs() {
     if (p.name != "vertex_update") lz.params.push_back(p);
   out.push_back(lz);
 
-  FilterSpec gn;
-  gn.name = "apply_coord_gaussian_noise";
-  gn.display = "Gaussian Noise in Random Directions";
-  gn.category = "Smoothing, Fairing and Deformation";
-  gn.kind = "apply";
-  gn.needs_faces = true;
+  FilterSpec gn = mesh_filter("apply_coord_gaussian_noise", "Gaussian Noise in Random Directions");
   gn.description = "Moves every vertex by g d, d a uniformly random unit direction and g normal with standard "
                    "deviation noise x the mean edge length (the noise of the paper's experiments). Seeded: the "
                    "same seed gives the same mesh on every platform.";
@@ -205,12 +187,7 @@ std::vector<FilterSpec> denoise_filter_specs() {
   };
   out.push_back(gn);
 
-  FilterSpec err;
-  err.name = "compute_denoising_error";
-  err.display = "Denoising Error (MSAE, E_v,2)";
-  err.category = "Quality Measure";
-  err.kind = "compute";
-  err.needs_faces = true;
+  FilterSpec err = mesh_filter("compute_denoising_error", "Denoising Error (MSAE, E_v,2)", "Quality Measure", "compute");
   err.description = "Compares a mesh with a reference (clean) mesh: MSAE (mean squared angle between face "
                     "normals, radians^2; same connectivity only), E_v,2 (area-weighted RMS distance from the "
                     "vertices to the reference surface, exact point-to-triangle), the foldover count (faces "
