@@ -18,7 +18,9 @@ import os
 # a wake-up: w-HO on fandisk with 2 threads took 0.36 s against 0.26 s with one. A short spin
 # (GOMP_SPINCOUNT 30000, ~0.3 ms) before sleeping gets both: 2 threads 0.19-0.24 s idle, and under
 # two busy processes 0.40 s against 0.57 s passive (docs/benchmarks_denoise.md). Set before the
-# core loads OpenMP; an OMP_WAIT_POLICY or GOMP_SPINCOUNT of your own wins.
+# core loads OpenMP; an OMP_WAIT_POLICY or GOMP_SPINCOUNT of your own wins. libgomp reads these
+# once, when it is loaded: pymeshlab bundles its own libgomp and loads it on import, so after
+# `import pymeshlab` this has no effect (import meshfilters first, or set them in the shell).
 if "OMP_WAIT_POLICY" not in os.environ and "GOMP_SPINCOUNT" not in os.environ:
     os.environ["GOMP_SPINCOUNT"] = "30000"
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
