@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "common.h"
@@ -39,7 +40,7 @@ auto split_unsaturated(const std::vector<PartT>& parts, int threads, Progress* p
 
 /// Reorders perm[begin, begin + sub.size()) by sub-part (stable within each, so deterministic)
 /// and calls piece(q, b, e) for the sub-parts q = 0 .. count-1 in order, [b, e) being q's
-/// segment. `count` and `tmp` are scratch space.
+/// segment. `counts` and `tmp` are scratch space.
 template <class PieceFn>
 void group_by_subpart(std::vector<int>& perm, long long begin, const std::vector<int>& sub, int count,
                       std::vector<long long>& counts, std::vector<int>& tmp, PieceFn&& piece) {
