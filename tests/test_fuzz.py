@@ -185,7 +185,7 @@ def _finding(fid: str):
 REGRESSIONS = [
     # clouds
     ("l0-update-overflow", Case("apply_coord_l0_denoising", "pymeshlab", _cube()[0] * 1.7e308, _cube()[1].astype(np.int32),
-                                params={"folding_free_update": True}), "l0-update-overflow"),
+                                params={"folding_free_update": True}), None),
     ("cloud-nan", Case(CP, "numpy", _nan(_P)), None),
     ("cloud-nan-pymeshlab", Case(CP, "pymeshlab", _nan(_P)), None),
     ("cloud-k-above-points", Case(CP, "numpy", _P[:5]), None),

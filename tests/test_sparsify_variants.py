@@ -181,6 +181,18 @@ def test_octree_on_a_3d_cloud_and_the_bunny(bunny):
         np.testing.assert_allclose(r.points, means, rtol=0, atol=1e-9 * np.abs(P).max())
 
 
+def test_octree_builds_no_graph_and_reports_its_energy_in_the_input_units():
+    # alpha = 0: no edge enters the energy, so no graph is built (issue 18: the kNN graph was
+    # 19.5 of 19.6 s); J = 1/2 sum |p - f|^2 with the unit 1 (no k parameter any more).
+    P = surface_cloud(3000, 4) * 7.0 + 3.0
+    r = octree(P, levels=3)
+    assert r.seconds_graph == 0 and r.scale == 1
+    assert r.energy[-1] == pytest.approx(0.5 * ((P - r.points[r.labels]) ** 2).sum(), rel=1e-12)
+    assert r.energy[0] == pytest.approx(0.5 * ((P - P.mean(0)) ** 2).sum(), rel=1e-12)
+    with pytest.raises(ValueError, match="unknown parameter 'k'"):
+        octree(P, levels=3, k=10)
+
+
 # --- bad parameters give clear errors ----------------------------------------------------------
 
 @pytest.mark.parametrize("params, message", [
@@ -254,7 +266,7 @@ def test_cli_help_shows_the_new_flags(capsys):
     from meshfilters.cli import main
 
     for cmd, names in (("sparsify", ("regularization", "reduced", "beta", "solver", "debias")),
-                       ("octree", ("levels", "k"))):
+                       ("octree", ("levels",))):
         with pytest.raises(SystemExit):
             main([cmd, "--help"])
         text = capsys.readouterr().out

@@ -53,6 +53,8 @@ MatrixXdR add_gaussian_noise(const MatrixXdR& V, const MatrixX3iR& F, const Nois
     } while (!(d.norm() > 1e-12));
     out.row(i) += (opt.sigma * h * g / d.norm()) * d.transpose();
   }
+  require(out.allFinite(), "gaussian noise: the noisy coordinates overflow the largest double (1.8e308), as the "
+                           "mesh's coordinates are close to it; scale the mesh down (e.g. by 2^-16) first");
   return out;
 }
 

@@ -159,9 +159,14 @@ std::function<FilterResult(const FilterInputs&, const ParamValues&)> denoiser(co
     require_memory(denoise_memory_estimate(in.V().rows(), in.F().rows(), factorises), name, kSimplify);
     DenoiseResult r = on_rescaled(
         in.V(), [&](const MatrixXdR& V) { return run(V, in.F(), v, in.threads, in.progress); },
-        [](DenoiseResult& d, int e) {
+        [&name](DenoiseResult& d, int e) {
           d.V = times_pow2(d.V, e);
           d.filter.scale = std::ldexp(d.filter.scale, e);
+          // Coordinates within a few per cent of the largest double leave no room to move.
+          if (!d.V.allFinite())
+            throw Error(name + ": the result does not fit in double precision: a vertex moved past the largest "
+                               "double (1.8e308), as the mesh's coordinates are close to it; scale the mesh down "
+                               "(e.g. by 2^-16) and denoise again");
         });
     if (in.progress) in.progress->report(100, "done", true);
     return denoise_result(std::move(r.V), std::move(r.filter), std::move(r.update), r.seconds_filter,

@@ -36,7 +36,9 @@ std::vector<OutputSpec> sparsify_outputs(const char* label, bool colors) {
       {"final_energy", T::Float, R::Value, "the last entry of energy"},
       {"energy", T::FloatArray, R::Value,
        "J (J0 for l0) in normalised units at the start and after each round, never increasing"},
-      {"scale", T::Float, R::Value, "the mean kNN edge length the coordinates were divided by"},
+      {"scale", T::Float, R::Value,
+       "the length the coordinates were divided by, the unit of energy: the mean edge length of the graph (the "
+       "octree builds none: 1, or the power of two of coordinates near 1e-160 or 1e200)"},
       {"alpha", T::Float, R::Value, "the alpha used (the one found when target_points was given)"},
       {"beta", T::Float, R::Value,
        "the reduced problem's beta used (0 for reduced = mean; with target_points it keeps its ratio to alpha)"},
@@ -215,8 +217,6 @@ std::vector<Filter> sparsify_filters() {
   oc.params = {
       {"levels", "Levels", ParamType::Int, static_cast<double>(o.levels), o.kLevels.min, o.kLevels.max, {},
        "Splitting rounds: at most 2^(d levels) cells (8^levels in 3-D); cells that cannot split stay."},
-      {"k", "Neighbours (k)", ParamType::Int, static_cast<double>(o.k), d.kK.min, d.kK.max, {},
-       "Nearest neighbours per point in the graph; it enters only the reported energy."},
   };
   return {{cp, run_cut_pursuit, {}, [](const ParamValues& v) { sparsify_options(v).validate(); }},
           {oc, run_octree, {}, [](const ParamValues& v) { octree_sparsify_options(v).validate(); }}};
@@ -251,7 +251,6 @@ SparsifyOptions sparsify_options(const ParamValues& v) {
 OctreeSparsifyOptions octree_sparsify_options(const ParamValues& v) {
   OctreeSparsifyOptions o;
   o.levels = static_cast<int>(v.at("levels"));
-  o.k = static_cast<int>(v.at("k"));
   return o;
 }
 

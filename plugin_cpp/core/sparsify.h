@@ -2,7 +2,7 @@
 // the edges of the input's triangles), the dispatch to the weighted-l0 slice (cut_pursuit_l0.h)
 // or to the general Cut Pursuit (cut_pursuit.h, Algorithm 3), with alpha searched for a target
 // point count on that one graph (alpha_search.h), and the octree (octree.h, Section 4.1).
-// The filter declarations (params_sparsify.cpp) read their defaults from these structs.
+// The filter declarations (registry_sparsify.cpp) read their defaults from these structs.
 #pragma once
 
 #include <Eigen/Core>
@@ -77,14 +77,13 @@ CutPursuitResult sparsify(const MatrixXdR& P, const SparsifyOptions& opt, Progre
 /// Options of generate_octree_sparsification.
 struct OctreeSparsifyOptions {
   int levels = 3;   ///< splits of every cell at its mean along every axis, in [1, 20]
-  int k = CutPursuitL0Options{}.k;  ///< kNN graph neighbours (the graph only enters the energy)
   int threads = 0;  ///< OpenMP threads, 0 = all; the result does not depend on it
-  static constexpr Range kLevels{1, 20};  ///< valid range of levels (k: CutPursuitL0Options::kK)
+  static constexpr Range kLevels{1, 20};  ///< valid range of levels
   void validate() const;
 };
 
 /// Octree sparsification (Section 4.1) by Cut Pursuit with alpha = beta = 0 (octree_cut_pursuit)
-/// on the kNN graph of P (#P by d, d <= 62). Points are the cell means; representatives the
+/// on P (#P by d, d <= 64) without a graph (alpha = 0: no edge enters), energies in P's units. Points are the cell means; representatives the
 /// members nearest to them.
 CutPursuitResult octree_sparsify(const MatrixXdR& P, const OctreeSparsifyOptions& opt, Progress* progress = nullptr);
 

@@ -37,21 +37,23 @@ def main() -> int:
         old = case.golden_path
         if not old.exists():
             print(f"{case.name}: new")
-            changed += 1
+            same = False
         elif case.output == "mesh":
             report = diff_meshes(old, out, {"vertex_displacement": 0.0})
-            print(f"{case.name}: {'unchanged' if report.ok else 'CHANGED'}")
-            if not report.ok:
-                changed += 1
+            same = report.ok
+            print(f"{case.name}: {'unchanged' if same else 'CHANGED'}")
+            if not same:
                 print(report.to_table())
         else:
             try:
                 golden_cases.compare(case, out)
+                same = True
                 print(f"{case.name}: unchanged")
             except AssertionError as e:
-                changed += 1
+                same = False
                 print(f"{case.name}: CHANGED\n{e}")
-        if not args.dry:
+        changed += not same
+        if not same and not args.dry:  # an unchanged golden keeps its bytes (and its writer's header)
             golden_cases.save(case, out)
     print(f"{changed} case(s) new or changed" + (" (dry run)" if args.dry else ""))
     return 0

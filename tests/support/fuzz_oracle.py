@@ -70,15 +70,11 @@ class Known:
 
 
 #: Failures found by the fuzzer and not fixed (tests/test_fuzz.py keeps one reproducer of each as
-#: an xfail(strict=True) regression test). None now: the eleven it found are fixed and their
-#: reproducers are ordinary regression tests (the last, target-search-slow: a target count with a
-#: tv reduced problem on ~100 clustered points took ~10 s; 0.1 s since the PPD steps scale with beta).
-KNOWN: list[Known] = [
-    # Found this session after the automatic parameters and the working mesh landed; not fixed.
-    Known("l0-update-overflow", "l0 denoising with the folding-free update on a mesh whose coordinates are within "
-          "a few per cent of the largest double moves a vertex past it (inf)", None,
-          r"V has NaN or infinite coordinates", needs=("huge_values",)),
-]
+#: an xfail(strict=True) regression test). None now: the twelve it found are fixed and their
+#: reproducers are ordinary regression tests (the last, l0-update-overflow: l0 denoising with the
+#: folding-free update on coordinates near 1.7e308 moved a vertex past the largest double; now a
+#: clear error saying to scale the mesh down).
+KNOWN: list[Known] = []
 
 
 def _known(case: Case, v: Verdict) -> str:
