@@ -109,25 +109,20 @@ def moved(src: Mesh, V: np.ndarray, command: str) -> Mesh:
 
 def parts(src: Mesh, points: np.ndarray, labels: np.ndarray, reps: np.ndarray, nearest: bool) -> Mesh:
     """One point per part with attributes: the representative's (nearest_input), or the part
-    means (normals: the normalised mean of the part's normals)."""
-    n = len(points)
-    counts = np.bincount(labels, minlength=n).astype(np.float64)[:, None]
+    means (normals: the normalised mean of the part's normals); the core's part_attributes, as the
+    plugin's new layer and the numpy fallback."""
+    from . import _core
 
-    def mean(a):
-        out = np.zeros((n,) + a.shape[1:])
-        np.add.at(out, labels, a)
-        return out / np.maximum(counts.reshape((n,) + (1,) * (a.ndim - 1)), 1)
+    labels = np.ascontiguousarray(labels, dtype=np.int32)
+    reps = np.ascontiguousarray(reps, dtype=np.int32)
 
-    take = (lambda a: a[reps]) if nearest else mean
-    normals = colors = None
-    if src.normals is not None:
-        normals = take(src.normals)
-        if not nearest:
-            length = np.linalg.norm(normals, axis=1, keepdims=True)
-            normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
-    if src.vertex_colors is not None:
-        colors = src.vertex_colors[reps] if nearest else \
-            np.clip(np.round(mean(src.vertex_colors.astype(np.float64))), 0, 255).astype(np.uint8)
-    scalars = {k: take(np.asarray(v, dtype=np.float64)) for k, v in src.vertex_scalars.items()}
+    def take(a, kind="scalar"):
+        a = np.asarray(a, dtype=np.float64)
+        out = _core.part_attributes(np.ascontiguousarray(a.reshape(len(a), -1)), kind, labels, reps, nearest)
+        return out.reshape((len(reps),) + a.shape[1:])
+
+    normals = None if src.normals is None else take(src.normals, "direction")
+    colors = None if src.vertex_colors is None else take(src.vertex_colors, "color").astype(np.uint8)
+    scalars = {k: take(v) for k, v in src.vertex_scalars.items()}
     return Mesh(np.asarray(points, dtype=np.float64), None, normals, scalars, None, colors, None, {},
                 src.precision)

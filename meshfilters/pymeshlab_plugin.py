@@ -245,11 +245,39 @@ def _set_vertex_scalar(ms, mesh, name: str, values) -> None:
         ms.compute_new_custom_scalar_attribute_per_vertex(name=name, expr=_scratch(mesh, values))
 
 
+def _carried(m, points, r: dict, f) -> dict:
+    """The new layer's normals, colours and quality from its source points or parts, as the
+    plugin's document change (core part_attributes; nearest when every point is at its source).
+    Read before the input layer's own changes (its quality then holds the labels)."""
+    from . import _core
+
+    sources = [a for a in f.outputs_in("layer_attribute") if a.attribute == "source_index"]
+    labels = [a for a in f.outputs_in("vertex_attribute") if a.quality]
+    if not sources or not labels:
+        return {}
+    src = np.ascontiguousarray(r[sources[0].name], dtype=np.int32)
+    lab = np.ascontiguousarray(r[labels[0].name], dtype=np.int32)
+    V = m.vertex_matrix()
+    nearest = bool(np.array_equal(points, V[src]))
+
+    def carry(values, kind):
+        return _core.part_attributes(np.ascontiguousarray(values, dtype=np.float64), kind, lab, src, nearest)
+
+    out = {"v_normals_matrix": carry(m.vertex_normal_matrix(), "direction")}
+    if m.has_vertex_color():  # pymeshlab: RGBA in [0, 1]; MeshLab stores 8 bits
+        out["v_color_matrix"] = carry(np.round(m.vertex_color_matrix() * 255), "color") / 255
+    if m.has_vertex_scalar():
+        out["v_scalar_array"] = carry(m.vertex_scalar_array()[:, None], "scalar")[:, 0]
+    return out
+
+
 def _apply(ms, f, r: dict) -> None:
     """Puts the declared outputs of filter `f` in `r` into the document (current layer = input)."""
     import pymeshlab
 
     m = ms.current_mesh()
+    layers = {o.name: np.ascontiguousarray(r[o.name], dtype=np.float64) for o in f.outputs_in("layer")}
+    carried = {k: _carried(m, points, r, f) for k, points in layers.items()}  # before the input changes
     for o in f.outputs:
         if o.name not in r:
             continue
@@ -265,7 +293,7 @@ def _apply(ms, f, r: dict) -> None:
         elif o.role == "vertex_colors":
             ms.compute_color_by_function_per_vertex(**{c: _scratch(m, x[:, i]) for i, c in enumerate("xyz")}, a="255")
     for o in f.outputs_in("layer"):
-        layer = pymeshlab.Mesh(vertex_matrix=np.ascontiguousarray(r[o.name], dtype=np.float64))
+        layer = pymeshlab.Mesh(vertex_matrix=layers[o.name], **carried[o.name])
         for a in f.outputs_in("layer_attribute"):
             layer.add_vertex_custom_scalar_attribute(np.asarray(r[a.name], dtype=np.float64), a.attribute)
         ms.add_mesh(layer, _layer_label(ms, m, f.layer_label), set_as_current=True)

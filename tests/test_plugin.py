@@ -215,6 +215,26 @@ def test_numpy_fallback_equals_the_plugin(plugin, case):
 
 
 
+@pytest.mark.parametrize("name", ["generate_cut_pursuit_sparsification", "generate_octree_sparsification",
+                                  "apply_coord_high_order_normal_denoising"])
+def test_the_fallback_runs_twice_on_one_layer_as_the_plugin_does(plugin, name):
+    """The README's second run (issue 18: the fallback failed with "already has a custom attribute
+    cut_pursuit_label"): the same filter again on the input layer gives the plugin's document."""
+    f = _params.spec(name)
+    ms, ms2 = _parity_set(f), _parity_set(f)
+    for _ in range(2):
+        ms.set_current_mesh(ms.mesh_number() - 1 if f.needs_faces else 0)
+        ms2.set_current_mesh(ms2.mesh_number() - 1 if f.needs_faces else 0)
+        getattr(ms, name)()
+        pymeshlab_plugin.fallback(name)(ms2)
+    ref, got = _document(ms, f), _document(ms2, f)
+    assert len(ref) == len(got) == ms.mesh_number() and [a["label"] for a in ref] == [b["label"] for b in got]
+    for a, b in zip(ref, got):
+        for k in ("V", "Q") + tuple(o.attribute for o in f.outputs_in("vertex_attribute", "layer_attribute")):
+            if a.get(k) is not None:
+                np.testing.assert_allclose(b[k], a[k], rtol=0, atol=1e-12, err_msg=f"{name} {a['label']} {k}")
+
+
 def test_target_count_and_representatives_through_the_plugin(plugin, bunny):
     ms = cloud_set(bunny)
     info = ms.generate_cut_pursuit_sparsification(target_points=3000, representative="nearest_input")
@@ -225,11 +245,13 @@ def test_target_count_and_representatives_through_the_plugin(plugin, bunny):
     np.testing.assert_array_equal(src, r.representatives)
 
 
+@pytest.mark.parametrize("door", ["plugin", "fallback"])
 @pytest.mark.parametrize("representative", ["nearest_input", "mean"])
-def test_the_new_layer_carries_its_source_points_attributes(plugin, bunny, representative):
+def test_the_new_layer_carries_its_source_points_attributes(plugin, bunny, representative, door):
     """Colours, normals and quality of a cloud reach the new layer, as the CLI writes them: each
     point takes those of its source input point with nearest_input, its part's means (normals:
-    the normalised mean) with mean; the input layer keeps its own colours."""
+    the normalised mean) with mean; the input layer keeps its own colours. The numpy fallback
+    the same (both through the core's part_attributes)."""
     rng = np.random.default_rng(5)
     colors = np.c_[rng.uniform(0, 1, (len(bunny), 3)), np.ones(len(bunny))]
     normals = rng.normal(size=bunny.shape)
@@ -239,7 +261,9 @@ def test_the_new_layer_carries_its_source_points_attributes(plugin, bunny, repre
     ms.add_mesh(pymeshlab.Mesh(vertex_matrix=bunny, v_normals_matrix=normals, v_color_matrix=colors,
                                v_scalar_array=quality), "cloud")
     before = ms.mesh(0).vertex_color_matrix().copy()
-    ms.generate_cut_pursuit_sparsification(target_points=2000, representative=representative)
+    run = ms.generate_cut_pursuit_sparsification if door == "plugin" else \
+        lambda **kw: pymeshlab_plugin.fallback("generate_cut_pursuit_sparsification")(ms, **kw)
+    run(target_points=2000, representative=representative)
     layer = ms.current_mesh()
     src = layer.vertex_custom_scalar_attribute_array("source_index").astype(np.int64)
     assert len(src) == layer.vertex_number() > 1000

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mesh_matrices.h"
+#include "part_attributes.h"
 
 namespace mfml {
 namespace {
@@ -41,52 +42,50 @@ std::vector<double> as_doubles(const std::vector<int>& x) { return {x.begin(), x
 
 // The new layer's points take the normal, and the colour and quality where the input has them,
 // of their source input point (the "source_index" layer attribute) when each point is its source
-// (representative = nearest_input), else their part's means (normals: the normalised mean), as the
-// CLI writes them. `part` is the part of every input point (empty: sources only). Runs before the
-// input layer's own changes, so the quality read is the input's, not the labels written over it.
-void carry_attributes(const MeshModel& input, MeshModel& layer, const std::vector<int>& source,
-                      const std::vector<double>& part) {
-  const bool color = input.hasDataMask(MeshModel::MM_VERTCOLOR), quality = input.hasDataMask(MeshModel::MM_VERTQUALITY);
-  if (color) layer.updateDataMask(MeshModel::MM_VERTCOLOR);
-  if (quality) layer.updateDataMask(MeshModel::MM_VERTQUALITY);
-  const size_t n = std::min(source.size(), layer.cm.vert.size());
-  // Every point at its source's position: nearest_input (or only one-point parts, whose means
-  // are their points anyway).
-  bool at_sources = true;
-  for (size_t i = 0; i < n && at_sources; ++i)
-    at_sources = layer.cm.vert[i].cP() == input.cm.vert[static_cast<size_t>(source[i])].cP();
-  if (at_sources || part.size() != input.cm.vert.size()) {
-    for (size_t i = 0; i < n; ++i) {
-      const auto& from = input.cm.vert[static_cast<size_t>(source[i])];
-      auto& to = layer.cm.vert[i];
-      to.N() = from.cN();
-      if (color) to.C() = from.cC();
-      if (quality) to.Q() = from.cQ();
-    }
-    return;
-  }
-  std::vector<double> sum(n * 8, 0.0);  // normal (3), colour (4), quality (1) per part
-  std::vector<double> count(n, 0.0);
-  for (size_t v = 0; v < part.size(); ++v) {
-    const size_t c = static_cast<size_t>(part[v]);
-    if (c >= n) continue;
+// (representative = nearest_input), else their part's means: mf::part_attributes, the definition
+// the CLI and the numpy fallback use too. `part` is the part of every input point (empty: sources
+// only). Computed before any change (it can throw), from the input layer as it was.
+struct Carried {
+  mf::MatrixXdR normals, colors, quality;  // #points by 3 / 4 / 1; colors, quality empty when absent
+};
+
+Carried carried_attributes(const MeshModel& input, const CMeshO& layer, const std::vector<int>& source,
+                           const std::vector<double>& part) {
+  const size_t n = source.size(), nv = input.cm.vert.size();
+  if (layer.vert.size() != n) throw MLException("internal error: the new layer and its sources differ in size");
+  // The document change sees results, not parameters: every point at its source's position is
+  // nearest_input (or parts of one point, whose means are their points anyway).
+  bool nearest = true;
+  for (size_t i = 0; i < n && nearest; ++i) nearest = layer.vert[i].cP() == input.cm.vert[static_cast<size_t>(source[i])].cP();
+  if (part.size() != nv) nearest = true;  // no parts declared: sources only
+  std::vector<int> labels(nv, 0);
+  if (!nearest)
+    for (size_t v = 0; v < nv; ++v) labels[v] = static_cast<int>(part[v]);
+  mf::MatrixXdR N(nv, 3), C(nv, 4), Q(nv, 1);
+  for (size_t v = 0; v < nv; ++v) {
     const auto& from = input.cm.vert[v];
-    double* s = &sum[8 * c];
-    for (int k = 0; k < 3; ++k) s[k] += from.cN()[k];
-    for (int k = 0; k < 4; ++k) s[3 + k] += from.cC()[k];
-    s[7] += from.cQ();
-    count[c] += 1;
+    for (int k = 0; k < 3; ++k) N(v, k) = from.cN()[k];
+    for (int k = 0; k < 4; ++k) C(v, k) = from.cC()[k];
+    Q(v, 0) = from.cQ();
   }
-  for (size_t c = 0; c < n; ++c) {
-    if (count[c] == 0) continue;
-    const double* s = &sum[8 * c];
-    auto& to = layer.cm.vert[c];
-    CMeshO::CoordType nrm(static_cast<Scalarm>(s[0]), static_cast<Scalarm>(s[1]), static_cast<Scalarm>(s[2]));
-    to.N() = nrm.Norm() > 0 ? nrm / nrm.Norm() : nrm;
-    if (color)
-      for (int k = 0; k < 4; ++k)
-        to.C()[k] = static_cast<unsigned char>(std::clamp(std::lround(s[3 + k] / count[c]), 0L, 255L));
-    if (quality) to.Q() = static_cast<Scalarm>(s[7] / count[c]);
+  using K = mf::AttributeKind;
+  Carried c;
+  c.normals = mf::part_attributes(N, K::Direction, labels, source, nearest);
+  if (input.hasDataMask(MeshModel::MM_VERTCOLOR)) c.colors = mf::part_attributes(C, K::Color, labels, source, nearest);
+  if (input.hasDataMask(MeshModel::MM_VERTQUALITY)) c.quality = mf::part_attributes(Q, K::Scalar, labels, source, nearest);
+  return c;
+}
+
+void set_carried(MeshModel& layer, const Carried& c) {
+  if (c.colors.rows() > 0) layer.updateDataMask(MeshModel::MM_VERTCOLOR);
+  if (c.quality.rows() > 0) layer.updateDataMask(MeshModel::MM_VERTQUALITY);
+  for (Eigen::Index i = 0; i < c.normals.rows(); ++i) {
+    auto& to = layer.cm.vert[static_cast<size_t>(i)];
+    to.N() = CMeshO::CoordType(static_cast<Scalarm>(c.normals(i, 0)), static_cast<Scalarm>(c.normals(i, 1)),
+                               static_cast<Scalarm>(c.normals(i, 2)));
+    if (c.colors.rows() > 0)
+      for (int k = 0; k < 4; ++k) to.C()[k] = static_cast<unsigned char>(c.colors(i, k));
+    if (c.quality.rows() > 0) to.Q() = static_cast<Scalarm>(c.quality(i, 0));
   }
 }
 }  // namespace
@@ -150,11 +149,13 @@ DocumentChange document_change(const mf::FilterSpec& spec, mf::FilterResult&& re
   }
   out.commit = [p](MeshDocument& md, MeshModel& input) {
     if (p->layer) {  // first: it copies attributes of the input layer as it was
+      Carried carried;
+      if (!p->layer_sources.empty()) carried = carried_attributes(input, *p->layer, p->layer_sources, p->parts);
       MeshModel* layer = md.addNewMesh(
           *p->layer,
           unique_layer_label(md, base_name(input.label()) + " (" + QString::fromStdString(p->layer_label) + ")"), true);
       for (const auto& a : p->layer_attributes) set_vertex_scalar_attribute(layer->cm, a.first, a.second);
-      if (!p->layer_sources.empty()) carry_attributes(input, *layer, p->layer_sources, p->parts);
+      set_carried(*layer, carried);
     }
     if (p->vertices) set_vertices(input.cm, *p->vertices);
     if (p->normals) set_face_normals(input.cm, *p->normals);

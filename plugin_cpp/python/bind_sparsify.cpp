@@ -1,4 +1,5 @@
-// The sparsification's utilities: the kNN graph and the label colours (the filters themselves
+// The sparsification's utilities: the kNN graph, the label colours and what the new layer's points
+// inherit from their parts (the filters themselves
 // run through run_filter, bind_common.cpp).
 #include <nanobind/eigen/dense.h>
 #include <nanobind/stl/string.h>
@@ -6,6 +7,7 @@
 
 #include "bindings.h"
 #include "label_colors.h"
+#include "part_attributes.h"
 #include "graph.h"
 
 namespace nb = nanobind;
@@ -31,6 +33,19 @@ void bind_sparsify(nb::module_& m) {
       },
       nb::arg("points"), nb::arg("labels"), nb::arg("faces") = mf::MatrixX3iR(), nb::arg("k") = 8,
       "#P by 3 uint8 RGB of color_by_component: touching parts (kNN graph, or the edges of `faces`) differ.");
+
+  m.def(
+      "part_attributes",
+      [](nb::DRef<const MatrixXdR> values, const std::string& kind, nb::DRef<const Eigen::VectorXi> labels,
+         nb::DRef<const Eigen::VectorXi> sources, bool nearest) {
+        return mf::part_attributes(values, mf::attribute_kind(kind),
+                                   std::vector<int>(labels.data(), labels.data() + labels.size()),
+                                   std::vector<int>(sources.data(), sources.data() + sources.size()), nearest);
+      },
+      nb::arg("values"), nb::arg("kind"), nb::arg("labels"), nb::arg("sources"), nb::arg("nearest"),
+      "#C by m: what each part's point inherits from `values` (#P by m): the row of its source point "
+      "(nearest=True, representative nearest_input) or the part's mean; kind 'direction' normalises "
+      "(normals), 'color' rounds and clips to [0, 255], 'scalar' keeps the mean.");
 
   m.def(
       "knn_graph",
