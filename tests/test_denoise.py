@@ -122,9 +122,9 @@ def test_folding_free_update_folds_less_than_orthogonality(name, sigma, meshes, 
         Vn = mf.add_noise(V, F, noise=sigma, seed=seed)
         a = _core.update_vertices(Vn, F.astype(np.int32), N, "folding_free")
         b = _core.update_vertices(Vn, F.astype(np.int32), N, "orthogonality")
-        assert a["foldovers"] == mf.denoising_error(a["V"], F, V, F)["foldovers"]
-        ff.append(a["foldovers"])
-        orth.append(b["foldovers"])
+        assert a["flipped_vs_filtered"] == mf.denoising_error(a["V"], F, V, F)["foldovers"]
+        ff.append(a["flipped_vs_filtered"])
+        orth.append(b["flipped_vs_filtered"])
     record_property("foldovers", {"folding_free": ff, "orthogonality": orth})
     assert sum(orth) > 0, orth
     # The paper says "no foldovers". L-BFGS alone left up to 18 on block (faces in local minima

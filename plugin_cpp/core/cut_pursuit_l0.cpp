@@ -275,21 +275,15 @@ CutPursuitResult cut_pursuit_l0(const MatrixXdR& P, const Graph& g, const CutPur
                                 Progress* progress) {
   opt.validate();
   const ThreadScope scope(opt.threads);  // the max-flow set-up and the orderings too
-  require(P.rows() > 0 && P.cols() > 0, "the point set is empty");
-  require(P.allFinite(), "the points contain NaN or infinite coordinates: remove or repair them first");
-  require(g.n == P.rows(), "the graph and the point set have different sizes");
   auto t0 = Clock::now();
   CutPursuitResult res;
   res.scale = g.mean_edge_length;
   const long long n = P.rows();
-  // Work in Z-order (cache-friendly), on centred coordinates in units of the mean edge length.
-  if (progress) progress->report(0, "cut pursuit, set-up", true);
-  const OrderedCloud oc = ordered_cloud(P, g, res.scale, progress);
+  const OrderedCloud oc = cut_pursuit_start(P, g, progress);
   const std::vector<int>& order = oc.order;
   const Graph& h = oc.graph;
   const MatrixXdR& X = oc.X;
   const int threads = thread_count(opt.threads);
-  if (progress) progress->tick();
   Solver s(X, h, opt, progress);
   if (progress) progress->tick();
   s.init();

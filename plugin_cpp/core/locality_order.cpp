@@ -90,4 +90,15 @@ OrderedCloud ordered_cloud(const MatrixXdR& P, const Graph& g, double scale, Pro
   return oc;
 }
 
+OrderedCloud cut_pursuit_start(const MatrixXdR& P, const Graph& g, Progress* progress) {
+  require(P.rows() > 0 && P.cols() > 0, "the point set is empty");
+  require(P.allFinite(), "the points contain NaN or infinite coordinates: remove or repair them first");
+  require(g.n == P.rows(), "the graph and the point set have different sizes");
+  // Work in Z-order (cache-friendly), on centred coordinates in units of the mean edge length.
+  if (progress) progress->report(0, "cut pursuit, set-up", true);
+  OrderedCloud oc = ordered_cloud(P, g, g.mean_edge_length, progress);
+  if (progress) progress->tick();
+  return oc;
+}
+
 }  // namespace mf

@@ -28,4 +28,9 @@ struct OrderedCloud {
 };
 OrderedCloud ordered_cloud(const MatrixXdR& P, const Graph& g, double scale, Progress* progress = nullptr);
 
+/// How both Cut Pursuit drivers start: P non-empty and finite, g its graph (else
+/// std::invalid_argument), then ordered_cloud in units of g's mean edge length, reported as the
+/// "cut pursuit, set-up" stage.
+OrderedCloud cut_pursuit_start(const MatrixXdR& P, const Graph& g, Progress* progress);
+
 }  // namespace mf

@@ -69,6 +69,12 @@ const Filter& find_filter(std::string_view name);
 /// Cancelled when progress asks to stop.
 FilterResult run_filter(const Filter& f, const FilterInputs& in, const ParamValues& given, double length_scale);
 
+struct VertexUpdateResult;  // vertex_update.h
+
+/// The vertex update's part of every denoiser's result (V, flipped_vs_filtered, vertex_iterations,
+/// vertex_energy, as the denoisers declare them); the Python module's update_vertices returns it.
+FilterResult vertex_update_result(MatrixXdR&& V, VertexUpdateResult&& u);
+
 /// The OutputType an OutputValue holds.
 OutputType output_type(const OutputValue& v);
 

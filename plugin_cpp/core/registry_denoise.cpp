@@ -118,10 +118,22 @@ std::vector<OutputSpec> denoise_outputs(bool moves) {
   };
 }
 
-FilterResult denoise_result(MatrixXdR&& V, NormalFilterResult&& f, VertexUpdateResult&& u, double seconds_filter,
-                            double seconds_update) {
+}  // namespace
+
+FilterResult vertex_update_result(MatrixXdR&& V, VertexUpdateResult&& u) {
   FilterResult out;
   out["V"] = std::move(V);
+  out["flipped_vs_filtered"] = static_cast<long long>(u.foldovers);
+  out["vertex_iterations"] = static_cast<long long>(u.iterations);
+  out["vertex_energy"] = std::move(u.energy);
+  return out;
+}
+
+namespace {
+
+FilterResult denoise_result(MatrixXdR&& V, NormalFilterResult&& f, VertexUpdateResult&& u, double seconds_filter,
+                            double seconds_update) {
+  FilterResult out = vertex_update_result(std::move(V), std::move(u));
   out["normals"] = MatrixXdR(std::move(f.normals));
   out["iterations"] = static_cast<long long>(f.iterations);
   out["converged"] = f.converged;
@@ -129,9 +141,6 @@ FilterResult denoise_result(MatrixXdR&& V, NormalFilterResult&& f, VertexUpdateR
   out["energy"] = std::move(f.energy);
   out["change"] = std::move(f.change);
   out["scale"] = f.scale;
-  out["flipped_vs_filtered"] = static_cast<long long>(u.foldovers);
-  out["vertex_iterations"] = static_cast<long long>(u.iterations);
-  out["vertex_energy"] = std::move(u.energy);
   out["seconds"] = seconds_filter + seconds_update;
   out["seconds_filter"] = seconds_filter;
   out["seconds_update"] = seconds_update;

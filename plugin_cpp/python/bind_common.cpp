@@ -99,24 +99,6 @@ nb::dict declaration(const mf::FilterSpec& f) {
   return d;
 }
 
-// Arrays become numpy arrays (int32 for IntArray, uint8 for Colors), scalars Python numbers.
-nb::object to_python(mf::OutputValue&& v) {
-  struct Visit {
-    nb::object operator()(long long x) { return nb::int_(x); }
-    nb::object operator()(double x) { return nb::float_(x); }
-    nb::object operator()(bool x) { return nb::bool_(x); }
-    nb::object operator()(std::string& x) { return nb::str(x.data(), x.size()); }
-    nb::object operator()(std::vector<double>& x) {
-      return nb::cast(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()))));
-    }
-    nb::object operator()(std::vector<int>& x) {
-      return nb::cast(Eigen::VectorXi(Eigen::Map<const Eigen::VectorXi>(x.data(), static_cast<Eigen::Index>(x.size()))));
-    }
-    nb::object operator()(mf::MatrixXdR& x) { return nb::cast(std::move(x)); }
-    nb::object operator()(mf::MatrixX3u8R& x) { return nb::cast(std::move(x)); }
-  };
-  return std::visit(Visit{}, v);
-}
 
 using MatrixXiR = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -141,6 +123,25 @@ OwnedMesh owned(const nb::DRef<const mf::MatrixXdR>& V, const nb::DRef<const Mat
   return {mf::MatrixXdR(V), faces(F, what)};
 }
 }  // namespace
+
+// Arrays become numpy arrays (int32 for IntArray, uint8 for Colors), scalars Python numbers.
+nb::object to_python(mf::OutputValue&& v) {
+  struct Visit {
+    nb::object operator()(long long x) { return nb::int_(x); }
+    nb::object operator()(double x) { return nb::float_(x); }
+    nb::object operator()(bool x) { return nb::bool_(x); }
+    nb::object operator()(std::string& x) { return nb::str(x.data(), x.size()); }
+    nb::object operator()(std::vector<double>& x) {
+      return nb::cast(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()))));
+    }
+    nb::object operator()(std::vector<int>& x) {
+      return nb::cast(Eigen::VectorXi(Eigen::Map<const Eigen::VectorXi>(x.data(), static_cast<Eigen::Index>(x.size()))));
+    }
+    nb::object operator()(mf::MatrixXdR& x) { return nb::cast(std::move(x)); }
+    nb::object operator()(mf::MatrixX3u8R& x) { return nb::cast(std::move(x)); }
+  };
+  return std::visit(Visit{}, v);
+}
 
 void bind_common(nb::module_& m) {
   // std::invalid_argument -> ValueError and std::bad_alloc -> MemoryError are nanobind's own.

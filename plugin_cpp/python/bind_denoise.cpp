@@ -27,9 +27,6 @@ mf::MatrixX3iR faces(const nb::DRef<const MatrixXiR>& F) {
   for (Eigen::Index i = 0; i < F.rows(); ++i) out.row(i) = F.row(i);
   return out;
 }
-Eigen::VectorXd vec(const std::vector<double>& v) {
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
 }  // namespace
 
 void bind_denoise(nb::module_& m) {
@@ -48,18 +45,17 @@ void bind_denoise(nb::module_& m) {
         if (N.cols() != 3) throw std::invalid_argument("N must be #F by 3");
         const mf::Field3 n = N;
         mf::VertexUpdateResult r = run_released(progress, [&](mf::Progress* pr) { return mf::update_vertices(v, f, n, o, pr); });
-        nb::dict d;
-        d["V"] = std::move(r.V);
-        d["foldovers"] = r.foldovers;
-        d["iterations"] = r.iterations;
-        d["energy"] = vec(r.energy);
+        MatrixXdR moved = std::move(r.V);
+        nb::dict d;  // the keys the denoisers declare for their vertex update
+        for (auto& kv : mf::vertex_update_result(std::move(moved), std::move(r))) d[kv.first.c_str()] = to_python(std::move(kv.second));
         return d;
       },
       nb::arg("V"), nb::arg("F"), nb::arg("N"), nb::arg("method") = "folding_free",
       nb::arg("eta") = mf::VertexUpdateOptions{}.eta, nb::arg("iterations") = mf::VertexUpdateOptions{}.iterations,
       nb::arg("progress") = nb::none(),
       "Moves the vertices so that the face normals follow N (#F by 3): the folding-free update (30) "
-      "or the orthogonality update (29). Returns V, foldovers, iterations, energy.");
+      "or the orthogonality update (29). Returns the vertex update's keys of the denoisers' result "
+      "(mf::vertex_update_result).");
 }
 
 }  // namespace mfpy
