@@ -80,6 +80,7 @@ class Output:
     attribute: str = ""  # vertex_attribute / layer_attribute: the attribute's name in MeshLab
     quality: bool = False  # vertex_attribute: also the vertex quality
     optional: bool = False
+    sources: bool = False  # layer_attribute: the input point each new point stands for
 
     @property
     def python_type(self) -> str:

@@ -251,7 +251,7 @@ def _carried(m, points, r: dict, f) -> dict:
     Read before the input layer's own changes (its quality then holds the labels)."""
     from . import _core
 
-    sources = [a for a in f.outputs_in("layer_attribute") if a.attribute == "source_index"]
+    sources = [a for a in f.outputs_in("layer_attribute") if a.sources]
     labels = [a for a in f.outputs_in("vertex_attribute") if a.quality]
     if not sources or not labels:
         return {}

@@ -71,9 +71,9 @@ enum class OutputRole {
 struct OutputSpec {
   OutputSpec() = default;
   OutputSpec(std::string name_, OutputType type_, OutputRole role_, std::string help_, std::string attribute_ = "",
-             bool quality_ = false, bool optional_ = false)
+             bool quality_ = false, bool optional_ = false, bool sources_ = false)
       : name(std::move(name_)), type(type_), role(role_), help(std::move(help_)), attribute(std::move(attribute_)),
-        quality(quality_), optional(optional_) {}
+        quality(quality_), optional(optional_), sources(sources_) {}
   std::string name;  ///< result key (numpy attribute, pymeshlab dict key, CLI --json key)
   OutputType type = OutputType::Float;
   OutputRole role = OutputRole::Value;
@@ -81,6 +81,9 @@ struct OutputSpec {
   std::string attribute;  ///< VertexAttribute, LayerAttribute: the attribute's name in MeshLab
   bool quality = false;   ///< VertexAttribute: also the input layer's vertex quality
   bool optional = false;  ///< absent unless a parameter asks for it (then said in `help`)
+  /// LayerAttribute: the input point each new point stands for; the new layer carries its (or
+  /// its part's) normals, colours and quality (part_attributes.h).
+  bool sources = false;
 };
 
 struct FilterSpec {

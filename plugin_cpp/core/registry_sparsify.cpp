@@ -27,7 +27,7 @@ std::vector<OutputSpec> sparsify_outputs(const char* label, bool colors) {
        label, true},
       {"representatives", T::IntArray, R::LayerAttribute,
        "#C: the index of the input point nearest to each part's mean (MeshLab: the new layer's vertex attribute)",
-       "source_index"},
+       "source_index", false, false, true},
       {"sizes", T::IntArray, R::Value, "#C: input points per part"},
       {"input_points", T::Int, R::Value, "#P: points of the input"},
       {"components", T::Int, R::Value, "#C: parts, i.e. points of the output"},

@@ -59,7 +59,8 @@ std::vector<Filter> test_filters() {
   f.outputs = {
       {"points", T::Matrix, R::Layer, "#P by d: the moved copy (the new layer)"},
       {"labels", T::IntArray, R::VertexAttribute, "#P: each point's part (itself)", "test_label", true},
-      {"representatives", T::IntArray, R::LayerAttribute, "#P: the input point of each output point", "source_index"},
+      {"representatives", T::IntArray, R::LayerAttribute, "#P: the input point of each output point", "source_index",
+       false, false, true},
       {"offset_used", T::Float, R::Value, "the offset applied"},
       {"offset_automatic", T::Bool, R::Value, "true when the offset was chosen from the input"},
       {"offset_estimate", T::Float, R::Value, "automatic offset only: the bounding-box diagonal it came from", "",

@@ -41,7 +41,7 @@ QVariant scalar(const mf::OutputValue& v) {
 std::vector<double> as_doubles(const std::vector<int>& x) { return {x.begin(), x.end()}; }
 
 // The new layer's points take the normal, and the colour and quality where the input has them,
-// of their source input point (the "source_index" layer attribute) when each point is its source
+// of their source input point (the layer attribute declared `sources`) when each point is its source
 // (representative = nearest_input), else their part's means: mf::part_attributes, the definition
 // the CLI and the numpy fallback use too. `part` is the part of every input point (empty: sources
 // only). Computed before any change (it can throw), from the input layer as it was.
@@ -135,10 +135,10 @@ DocumentChange document_change(const mf::FilterSpec& spec, mf::FilterResult&& re
       }
       case mf::OutputRole::LayerAttribute: {
         const auto& x = std::get<std::vector<int>>(v);
-        if (o.attribute == "source_index") {
+        if (o.sources) {
           for (int i : x)
             if (i < 0 || static_cast<size_t>(i) >= input_vertices)
-              throw MLException("internal error: a source_index outside the input layer");
+              throw MLException("internal error: a source point outside the input layer");
           p->layer_sources = x;
         }
         p->layer_attributes.emplace_back(o.attribute, as_doubles(x));

@@ -80,6 +80,7 @@ nb::dict declaration(const mf::FilterSpec& f) {
     d["attribute"] = o.attribute;
     d["quality"] = o.quality;
     d["optional"] = o.optional;
+    d["sources"] = o.sources;
     outputs.append(d);
   }
   nb::dict d;
