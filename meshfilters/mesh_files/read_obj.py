@@ -1,4 +1,4 @@
-"""Strict Wavefront OBJ reader, vectorised with numpy (no Python loop per line).
+"""Strict Wavefront OBJ reader, vectorised with numpy (no Python loop per line; numbers by the core).
 
 Reads ``v x y z [r g b]``, ``vn``, ``f`` (polygons as fans, ``v``, ``v/t``, ``v//n``, ``v/t/n``
 corners, negative indices relative to the line); skips texture coordinates, groups, materials
@@ -6,7 +6,6 @@ and smoothing lines. Side files (``mtllib``) are never opened: the materials are
 geometry, and a material path may name a device or another user's file."""
 from __future__ import annotations
 
-import warnings
 
 import numpy as np
 
@@ -20,13 +19,12 @@ _SKIP = {b"vt", b"vp", b"g", b"o", b"s", b"mtllib", b"usemtl", b"l", b"p", b"cst
 
 
 def numbers(block: bytes, dtype=np.float64) -> np.ndarray | None:
-    """Every whitespace-separated number of block, or None when something else is there."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        try:
-            return np.fromstring(block, dtype=dtype, sep=" ")
-        except (ValueError, DeprecationWarning):
-            return None
+    """Every whitespace-separated number of block (float64, or int64), or None when something
+    else is there. The core's std::from_chars (correctly rounded, as numpy's text conversion, which
+    took most of the text readers' time)."""
+    from .. import _core
+
+    return _core.parse_numbers(block if type(block) is bytes else bytes(block), integers=dtype is np.int64)
 
 
 def _lines(buf: np.ndarray):

@@ -6,4 +6,5 @@ NB_MODULE(_core, m) {
   mfpy::bind_common(m);
   mfpy::bind_sparsify(m);
   mfpy::bind_denoise(m);
+  mfpy::bind_io(m);
 }

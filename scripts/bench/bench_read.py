@@ -65,17 +65,22 @@ def main(argv=None) -> int:
             print(f"{fmt}: ours {a:.3f} s, pymeshlab {b:.3f} s", file=sys.stderr)
     load_avg = os.getloadavg()[0]
     lines = ["# Reading speed", "",
-             "`scripts/bench/bench_read.py`: `meshfilters.mesh_files.load_mesh` (strict numpy readers) against "
+             "`scripts/bench/bench_read.py`: `meshfilters.mesh_files.load_mesh` (strict readers) against "
              "pymeshlab's `load_new_mesh` plus `vertex_matrix()`/`face_matrix()`, on the Stanford dragon "
              f"(437,645 vertices, 871,414 faces) written by pymeshlab; median of {args.repeat} alternating runs. "
              f"The machine (2 cores) was shared with other jobs (load average {load_avg:.1f}): the times are "
              "indicative, the ratio less so than on an idle machine.", "",
              "| file | MB | meshfilters s | pymeshlab s | ratio | same counts |", "|---|---:|---:|---:|---:|---|"]
     lines += [f"| {f} | {mb:.1f} | {a:.3f} | {b:.3f} | {r:.2f} | {'yes' if s else 'no'} |" for f, mb, a, b, r, s in rows]
-    lines += ["", "pymeshlab writes OBJ and OFF with vertex normals and colours and 16-17 significant digits "
-              "(3 times the numbers of the meshfilters OBJ); most of meshfilters' time there is numpy's "
-              "text-to-float conversion (`np.fromstring`, correctly rounded). STL: both readers merge the "
-              "corners STL repeats."]
+    lines += ["", "    python scripts/bench/bench_read.py --repeat 3 --out docs/benchmarks_read.md", "",
+              "pymeshlab writes OBJ and OFF with vertex normals and colours and 16-17 significant digits "
+              "(3 times the numbers of the meshfilters OBJ). The text readers find lines, keywords and "
+              "indices with numpy and convert the numbers in the core (`std::from_chars`, correctly "
+              "rounded like numpy's own conversion, which it replaced: that was 2.0x pymeshlab on the OBJ). "
+              "STL (binary): both readers merge the corners STL repeats; meshfilters keeps the dragon's "
+              "zero-area triangles (corners equal after float32 rounding) with corners of their own, so its "
+              "vertex count is higher by 2 per such triangle (`same counts`: no) and the merge by sorting "
+              "costs the time."]
     text = "\n".join(lines) + "\n"
     print(text)
     if args.out:
