@@ -245,16 +245,18 @@ def _set_vertex_scalar(ms, mesh, name: str, values) -> None:
         ms.compute_new_custom_scalar_attribute_per_vertex(name=name, expr=_scratch(mesh, values))
 
 
-def _carried(m, points, r: dict, f) -> dict:
-    """The new layer's normals, colours and quality from its source points or parts, as the
-    plugin's document change (core part_attributes; nearest when every point is at its source).
-    Read before the input layer's own changes (its quality then holds the labels)."""
+def _carried(m, points, r: dict, f) -> tuple[dict, dict]:
+    """The new layer's normals, colours and quality (keywords of pymeshlab.Mesh) and custom
+    per-vertex scalars (name -> values) from its source points or parts, as the plugin's document
+    change (core part_attributes; nearest when every point is at its source). Read before the input
+    layer's own changes (its quality then holds the labels). pymeshlab cannot list a mesh's custom
+    attributes: of those, the fallback carries the ones meshfilters' filters write (the plugin all)."""
     from . import _core
 
     sources = [a for a in f.outputs_in("layer_attribute") if a.sources]
     labels = [a for a in f.outputs_in("vertex_attribute") if a.quality]
     if not sources or not labels:
-        return {}
+        return {}, {}
     src = np.ascontiguousarray(r[sources[0].name], dtype=np.int32)
     lab = np.ascontiguousarray(r[labels[0].name], dtype=np.int32)
     V = m.vertex_matrix()
@@ -268,7 +270,11 @@ def _carried(m, points, r: dict, f) -> dict:
         out["v_color_matrix"] = carry(np.round(m.vertex_color_matrix() * 255), "color") / 255
     if m.has_vertex_scalar():
         out["v_scalar_array"] = carry(m.vertex_scalar_array()[:, None], "scalar")[:, 0]
-    return out
+    own = {a.attribute for a in f.outputs_in("layer_attribute")}
+    known = {o.attribute for g in _params.filters().values() for o in g.outputs_in("vertex_attribute", "layer_attribute")}
+    scalars = {n: carry(m.vertex_custom_scalar_attribute_array(n)[:, None], "scalar")[:, 0]
+               for n in sorted(known - own) if _has_attribute(m, n, "vertex")}
+    return out, scalars
 
 
 def _apply(ms, f, r: dict) -> None:
@@ -293,7 +299,10 @@ def _apply(ms, f, r: dict) -> None:
         elif o.role == "vertex_colors":
             ms.compute_color_by_function_per_vertex(**{c: _scratch(m, x[:, i]) for i, c in enumerate("xyz")}, a="255")
     for o in f.outputs_in("layer"):
-        layer = pymeshlab.Mesh(vertex_matrix=layers[o.name], **carried[o.name])
+        keywords, scalars = carried[o.name]
+        layer = pymeshlab.Mesh(vertex_matrix=layers[o.name], **keywords)
+        for n, x in scalars.items():
+            layer.add_vertex_custom_scalar_attribute(np.ascontiguousarray(x, dtype=np.float64), n)
         for a in f.outputs_in("layer_attribute"):
             layer.add_vertex_custom_scalar_attribute(np.asarray(r[a.name], dtype=np.float64), a.attribute)
         ms.add_mesh(layer, _layer_label(ms, m, f.layer_label), set_as_current=True)

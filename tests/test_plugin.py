@@ -283,6 +283,30 @@ def test_the_new_layer_carries_its_source_points_attributes(plugin, bunny, repre
     np.testing.assert_array_equal(ms.mesh(0).vertex_color_matrix(), before)
 
 
+@pytest.mark.parametrize("representative", ["nearest_input", "mean"])
+def test_the_new_layer_carries_custom_scalars(plugin, representative):
+    """A custom per-vertex scalar of the input (any name) reaches the plugin's new layer: the
+    source point's value, or the part's mean; the filter's own source_index wins over a carried one."""
+    rng = np.random.default_rng(9)
+    from meshfilters import samples
+
+    P = samples.torus_cloud(3000)
+    ms = pymeshlab.MeshSet()
+    m = pymeshlab.Mesh(vertex_matrix=P)
+    intensity = rng.uniform(0, 100, len(P))
+    m.add_vertex_custom_scalar_attribute(intensity, "intensity")
+    m.add_vertex_custom_scalar_attribute(np.full(len(P), -7.0), "source_index")
+    ms.add_mesh(m, "cloud")
+    ms.generate_cut_pursuit_sparsification(alpha=2.0, representative=representative)
+    layer = ms.current_mesh()
+    src = layer.vertex_custom_scalar_attribute_array("source_index").astype(np.int64)
+    assert src.min() >= 0
+    labels = ms.mesh(0).vertex_custom_scalar_attribute_array("cut_pursuit_label").astype(np.int64)
+    want = intensity[src] if representative == "nearest_input" else \
+        np.bincount(labels, weights=intensity) / np.bincount(labels)
+    np.testing.assert_allclose(layer.vertex_custom_scalar_attribute_array("intensity"), want, rtol=1e-6)
+
+
 def test_a_failed_filter_does_not_crash_a_later_save(plugin, tmp_path):
     """pymeshlab 2025.7 keeps a pointer to the log of the MeshSet a plugin filter failed on; once
     that MeshSet is freed, the next log call (here: saving) crashed the process. load() wraps the

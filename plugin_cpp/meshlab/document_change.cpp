@@ -43,10 +43,12 @@ std::vector<double> as_doubles(const std::vector<int>& x) { return {x.begin(), x
 // The new layer's points take the normal, and the colour and quality where the input has them,
 // of their source input point (the layer attribute declared `sources`) when each point is its source
 // (representative = nearest_input), else their part's means: mf::part_attributes, the definition
-// the CLI and the numpy fallback use too. `part` is the part of every input point (empty: sources
-// only). Computed before any change (it can throw), from the input layer as it was.
+// the CLI and the numpy fallback use too; so do its custom per-vertex scalars. `part` is the part of
+// every input point (empty: sources only). Computed before any change (it can throw), from the
+// input layer as it was.
 struct Carried {
   mf::MatrixXdR normals, colors, quality;  // #points by 3 / 4 / 1; colors, quality empty when absent
+  std::vector<std::pair<std::string, std::vector<double>>> scalars;  // the custom per-vertex scalars
 };
 
 Carried carried_attributes(const MeshModel& input, const CMeshO& layer, const std::vector<int>& source,
@@ -73,6 +75,15 @@ Carried carried_attributes(const MeshModel& input, const CMeshO& layer, const st
   c.normals = mf::part_attributes(N, K::Direction, labels, source, nearest);
   if (input.hasDataMask(MeshModel::MM_VERTCOLOR)) c.colors = mf::part_attributes(C, K::Color, labels, source, nearest);
   if (input.hasDataMask(MeshModel::MM_VERTQUALITY)) c.quality = mf::part_attributes(Q, K::Scalar, labels, source, nearest);
+  using Alloc = vcg::tri::Allocator<CMeshO>;
+  std::vector<std::string> names;
+  Alloc::GetAllPerVertexAttribute<Scalarm>(input.cm, names);
+  for (const std::string& name : names) {
+    const auto h = Alloc::FindPerVertexAttribute<Scalarm>(input.cm, name);
+    for (size_t v = 0; v < nv; ++v) Q(v, 0) = h[v];
+    const mf::MatrixXdR x = mf::part_attributes(Q, K::Scalar, labels, source, nearest);
+    c.scalars.emplace_back(name, std::vector<double>(x.data(), x.data() + x.size()));
+  }
   return c;
 }
 
@@ -87,6 +98,7 @@ void set_carried(MeshModel& layer, const Carried& c) {
       for (int k = 0; k < 4; ++k) to.C()[k] = static_cast<unsigned char>(c.colors(i, k));
     if (c.quality.rows() > 0) to.Q() = static_cast<Scalarm>(c.quality(i, 0));
   }
+  for (const auto& a : c.scalars) set_vertex_scalar_attribute(layer.cm, a.first, a.second);
 }
 }  // namespace
 
@@ -154,8 +166,8 @@ DocumentChange document_change(const mf::FilterSpec& spec, mf::FilterResult&& re
       MeshModel* layer = md.addNewMesh(
           *p->layer,
           unique_layer_label(md, base_name(input.label()) + " (" + QString::fromStdString(p->layer_label) + ")"), true);
+      set_carried(*layer, carried);  // then the filter's own attributes, which win over carried names
       for (const auto& a : p->layer_attributes) set_vertex_scalar_attribute(layer->cm, a.first, a.second);
-      set_carried(*layer, carried);
     }
     if (p->vertices) set_vertices(input.cm, *p->vertices);
     if (p->normals) set_face_normals(input.cm, *p->normals);
