@@ -79,8 +79,14 @@ void require_memory(double bytes, const std::string& who, const std::string& adv
 // table in docs/memory.md) per element, times 1.5.
 double sparsify_memory_estimate(long long points, int dims, int k) {
   const double n = static_cast<double>(points);
-  // l1 (the most) measured 1,260-1,428 bytes per point at k = 8, d = 3 (l0 875-895, octree ~1,015).
+  // l1 (the most) measured 1,260-1,644 bytes per point at k = 8, d = 3 (l0 877-899).
   return 1.5 * (n * (160.0 * k + 16.0 * dims + 120.0));
+}
+
+double octree_memory_estimate(long long points, int dims) {
+  // Measured 204 bytes per point at d = 3 (1M points), 1,573 at d = 20 (200,000): copies of the
+  // coordinates in the working order and the per-point solver state.
+  return 1.5 * (static_cast<double>(points) * (80.0 * dims + 40.0));
 }
 
 double denoise_memory_estimate(long long vertices, long long faces, bool factorises) {

@@ -28,6 +28,7 @@ void require_memory(double bytes, const std::string& who, const std::string& adv
 
 /// Estimated peak bytes of the filters, from measurements (docs/memory.md) with a 1.5x margin.
 double sparsify_memory_estimate(long long points, int dims, int k);
+double octree_memory_estimate(long long points, int dims);  // no graph
 double denoise_memory_estimate(long long vertices, long long faces, bool factorises);
 
 }  // namespace mf

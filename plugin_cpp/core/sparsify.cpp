@@ -8,6 +8,7 @@
 
 #include "alpha_search.h"
 #include "octree.h"
+#include "memory_guard.h"
 #include "part_merge.h"
 #include "triangle_mesh.h"
 #include "threads.h"
@@ -189,6 +190,9 @@ void OctreeSparsifyOptions::validate() const {
 
 CutPursuitResult octree_sparsify(const MatrixXdR& P, const OctreeSparsifyOptions& opt, Progress* progress) {
   opt.validate();
+  require_memory(octree_memory_estimate(P.rows(), static_cast<int>(P.cols())),
+                 "octree of " + std::to_string(P.rows()) + " points",
+                 "sparsify a subsample first (pymeshlab: generate_simplified_point_cloud)");
   const ThreadScope threads(opt.threads);
   CutPursuitResult r = rescaled(P, [&](const MatrixXdR& Q) { return octree_unscaled(Q, opt, progress); });
   if (progress) progress->report(100, "done", true);

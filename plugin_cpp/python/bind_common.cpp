@@ -155,11 +155,12 @@ void bind_common(nb::module_& m) {
       "memory_estimate",
       [](const std::string& kind, long long a, long long b) {
         if (kind == "sparsify") return mf::sparsify_memory_estimate(a, static_cast<int>(b), mf::KnnGraphOptions{}.k);
+        if (kind == "octree") return mf::octree_memory_estimate(a, static_cast<int>(b));
         if (kind == "denoise" || kind == "l0") return mf::denoise_memory_estimate(a, b, kind == "l0");
-        throw std::invalid_argument("memory_estimate: kind must be sparsify, denoise or l0");
+        throw std::invalid_argument("memory_estimate: kind must be sparsify, octree, denoise or l0");
       },
       nb::arg("kind"), nb::arg("a"), nb::arg("b"),
-      "Bytes the core expects a filter to need: sparsify (points, dims), denoise or l0 (vertices, faces).");
+      "Bytes the core expects a filter to need: sparsify or octree (points, dims), denoise or l0 (vertices, faces).");
   m.def("available_memory", &mf::available_memory,
         "Bytes the core considers available (MemAvailable, cgroup limit, $MESHFILTERS_MEMORY_LIMIT).");
 

@@ -48,7 +48,7 @@ def worker(job: dict) -> dict:
         t = time.perf_counter()
         run(P)
         dt = time.perf_counter() - t
-        est = _core.memory_estimate("sparsify", len(P), 3)
+        est = _core.memory_estimate("sparsify" if params is not None else "octree", len(P), 3)
         return {"n": len(P), "peak_mb": status_kb("VmHWM") / 1024 - base / 1024, "seconds": dt, "estimate_mb": est / 2**20}
     V, F = load(job["mesh"])
     Vn = mf.add_noise(V, F, noise=0.15, seed=1)

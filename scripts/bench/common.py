@@ -33,16 +33,25 @@ def load(name: str, data_dir=None):
 
 
 def snapshot(prefix: str) -> Path:
-    """Copies meshfilters/ of this tree to a temporary folder and imports it from there, in this
-    process and in the child processes it starts (PYTHONPATH): a benchmark then measures the
-    tree as it was when it started, while the tree is edited. The folder goes at exit."""
+    """Copies meshfilters/ of this tree (built in place; else the installed package, which `pip
+    install .` built from it) to a temporary folder and imports it from there, in this process and
+    in the child processes it starts (PYTHONPATH): a benchmark then measures the build as it was
+    when it started, while the tree is edited. The folder goes at exit."""
     import atexit
     import shutil
     import sys
     import tempfile
 
+    import importlib.util
+
+    source = REPO / "meshfilters"
+    if not any(source.glob("_core*.so")):  # built by `pip install .`: the installed copy is the build
+        spec = importlib.util.find_spec("meshfilters")
+        if spec is None or not spec.origin:
+            raise SystemExit("meshfilters is neither built in the tree nor installed: pip install . first")
+        source = Path(spec.origin).parent
     snap = Path(tempfile.mkdtemp(prefix=prefix))
-    shutil.copytree(REPO / "meshfilters", snap / "meshfilters", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(source, snap / "meshfilters", ignore=shutil.ignore_patterns("__pycache__"))
     atexit.register(shutil.rmtree, snap, True)
     sys.path.insert(0, str(snap))  # the point of a snapshot: this copy, not the installed package
     os.environ["PYTHONPATH"] = os.pathsep.join(x for x in (str(snap), os.environ.get("PYTHONPATH")) if x)
