@@ -9,17 +9,15 @@ of 1e-4 means "one ten-thousandth of the model size" whatever the units. Every m
 reported but not checked. A metric that cannot be computed for these inputs (say, normal
 angles when the connectivity differs) has the value None and fails only when a tolerance
 was asked for it (the built-in defaults are then dropped). Distances are point-to-surface
-(libigl AABB) from the vertices and face centroids of one mesh to the triangles of the
+(the core's AABB tree, parallel) from the vertices and face centroids of one mesh to the triangles of the
 other, point-to-point for point clouds (a cloud against a mesh: cloud points to the
 surface, mesh samples to the nearest point).
 """
 from __future__ import annotations
 
 import math
-import os
 import re
 import time
-import warnings
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -302,8 +300,8 @@ def diff_meshes(expected, actual, tolerances=None, *, defaults: bool = True,
 
     ``tolerances``: metric name -> maximum value (see METRICS); they override
     DEFAULT_TOLERANCES unless ``defaults`` is False; a None value unchecks a metric.
-    ``parallel``: compute the two distance directions in two processes (fork) on large
-    inputs. Raises MeshIOError (a ValueError) when an input cannot be read or is invalid.
+    ``parallel``: the distance queries on all idle processors (False: one thread); the
+    result does not depend on it. Raises MeshIOError (a ValueError) when an input cannot be read or is invalid.
     """
     tol = merge_tolerances(DEFAULT_TOLERANCES if defaults else {}, tolerances)
     asked = set(merge_tolerances(tolerances))  # a default does not fail an n/a metric
@@ -438,67 +436,23 @@ def _distances(E: Mesh, A: Mesh, parallel: bool):
         z = np.zeros(len(_samples(E)))
         return z, z.copy(), A.n_vertices  # identical: exactly zero
     PE, PA = _samples(E), _samples(A)
-    if parallel and len(PE) + len(PA) >= _PARALLEL_MIN_POINTS:
-        d_e2a, d_a2e = _in_two_processes(lambda: _to(PE, A), lambda: _to(PA, E), len(PA))
-    else:
-        d_e2a, d_a2e = _to(PE, A), _to(PA, E)
-    return d_e2a, d_a2e, A.n_vertices
+    threads = 0 if parallel else 1
+    return _to(PE, A, threads), _to(PA, E, threads), A.n_vertices
 
 
-_PARALLEL_MIN_POINTS = 40_000
-
-
-def _in_two_processes(first, second, n_second: int):
-    """(first(), second()) with second() run in a forked child process.
-
-    libigl's queries hold the GIL and run on one core, so threads would not help. Falls
-    back to computing second() here when fork is unavailable or the child fails.
-    """
-    if not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
-        return first(), second()
-    read_fd, write_fd = os.pipe()
-    with warnings.catch_warnings():  # Python >= 3.12 warns about fork() with threads
-        warnings.simplefilter("ignore", DeprecationWarning)
-        pid = os.fork()
-    if pid == 0:  # child: compute, send the float64 bytes, leave without cleanup
-        status = 1
-        try:
-            os.close(read_fd)
-            data = memoryview(np.ascontiguousarray(second(), dtype=np.float64)).cast("B")
-            while len(data):
-                data = data[os.write(write_fd, data):]
-            status = 0
-        finally:
-            os._exit(status)
-    os.close(write_fd)
-    try:
-        a = first()
-    finally:
-        chunks = []
-        with os.fdopen(read_fd, "rb") as fh:
-            while True:
-                chunk = fh.read(1 << 20)
-                if not chunk:
-                    break
-                chunks.append(chunk)
-        _, status = os.waitpid(pid, 0)
-    raw = b"".join(chunks)
-    if status == 0 and len(raw) == 8 * n_second:
-        return a, np.frombuffer(raw, dtype=np.float64).copy()
-    return a, second()
-
-
-def _to(P: np.ndarray, target: Mesh) -> np.ndarray:
-    """Distance of each point of P to target: its surface, or its points for a cloud."""
+def _to(P: np.ndarray, target: Mesh, threads: int) -> np.ndarray:
+    """Distance of each point of P to target: its surface, or its points for a cloud. The
+    core's tree: exact (libigl's AABB values to 3e-17 on the dragon), 0.47 s against libigl's
+    0.59 s for 300k queries on one thread, and parallel (libigl's Python queries hold the GIL)."""
     if target.is_cloud:
         cKDTree = _require("scipy.spatial", "scipy").cKDTree
-        d, _ = cKDTree(target.V).query(P, k=1, workers=-1)
+        d, _ = cKDTree(target.V).query(P, k=1, workers=-1 if threads == 0 else 1)
         return np.asarray(d, dtype=np.float64)
-    igl = _require("igl", "libigl")
+    from . import _core
 
-    tree = igl.AABB()
-    tree.init(target.V, target.F)
-    sq = tree.squared_distance(target.V, target.F, P)[0]
+    F = np.ascontiguousarray(target.F, dtype=np.int32)
+    sq = _core.squared_distances_to_mesh(np.ascontiguousarray(P, dtype=np.float64),
+                                         np.ascontiguousarray(target.V, dtype=np.float64), F, threads)
     return np.sqrt(np.maximum(sq, 0.0))
 
 

@@ -8,6 +8,7 @@
 #include "common.h"
 #include "graph.h"
 #include "memory_guard.h"
+#include "point_mesh_distance.h"
 #include "progress.h"
 #include "registry.h"
 #include "threads.h"
@@ -161,6 +162,18 @@ void bind_common(nb::module_& m) {
       },
       nb::arg("kind"), nb::arg("a"), nb::arg("b"),
       "Bytes the core expects a filter to need: sparsify or octree (points, dims), denoise or l0 (vertices, faces).");
+  m.def(
+      "squared_distances_to_mesh",
+      [](nb::DRef<const mf::MatrixXdR> P, nb::DRef<const mf::MatrixXdR> V, nb::DRef<const MatrixXiR> F, int threads) {
+        if (P.cols() != 3 || V.cols() != 3) throw std::invalid_argument("points and vertices must be #N by 3");
+        const mf::MatrixXdR points = P, vertices = V;
+        const mf::MatrixX3iR f = faces(F, "F");
+        nb::gil_scoped_release release;
+        const mf::ThreadScope scope(threads);
+        return mf::squared_distances_to_mesh(points, vertices, f);
+      },
+      nb::arg("points"), nb::arg("V"), nb::arg("F"), nb::arg("threads") = 0,
+      "Squared distance from each point to the triangle mesh (V, F): the core's AABB tree, parallel.");
   m.def("available_memory", &mf::available_memory,
         "Bytes the core considers available (MemAvailable, cgroup limit, $MESHFILTERS_MEMORY_LIMIT).");
 

@@ -67,7 +67,7 @@ def cases():
 
 
 def bench(expected, actual, repeat: int, parallel: bool):
-    """(wall s, CPU s of this process and its forked children, report) of the fastest run."""
+    """(wall s, CPU s of this process, report) of the fastest run."""
     best = None
     for _ in range(repeat):
         t0 = os.times()
@@ -93,7 +93,7 @@ def main() -> int:
           f"{os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}, "
           f"load average {load:.2f} at start, best of {args.repeat}")
     print()
-    head = (["case", "faces (E/A)", "query points", "processes"] + [f"{s} s" for s in STAGES]
+    head = (["case", "faces (E/A)", "query points", "threads"] + [f"{s} s" for s in STAGES]
             + ["total s", "CPU s"])
     rows = []
     diff_meshes(*next(iter(cases()))[1:])  # warm up: imports of scipy and igl
@@ -103,7 +103,7 @@ def main() -> int:
             c = r.counts
             n_queries = 2 * (c["expected_vertices"] + c["expected_faces"])
             rows.append([name, f"{c['expected_faces']}/{c['actual_faces']}", str(n_queries),
-                         "2" if parallel else "1"]
+                         "default" if parallel else "1"]
                         + [f"{r.timings[s]:.3f}" for s in STAGES] + [f"{wall:.3f}", f"{cpu:.2f}"])
     print("| " + " | ".join(head) + " |")
     print("|" + "|".join("---" if i == 0 else "---:" for i in range(len(head))) + "|")
@@ -112,8 +112,8 @@ def main() -> int:
     print()
     print("total = wall clock of diff_meshes() on arrays in memory (reading files not included); "
           "distances = both directions, vertices and face centroids to the other surface; "
-          "processes 2 = the two directions in a forked child and the parent (the default), "
-          "1 = parallel=False; CPU = user + system of both processes.")
+          "threads: default = the distance queries on the idle processors (parallel=True, the default), "
+          "1 = parallel=False; CPU = user + system.")
     return 0
 
 
