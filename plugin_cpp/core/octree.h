@@ -19,4 +19,8 @@ CutPursuitOptions octree_options(int levels);
 /// cut_pursuit(P, g, octree_options(levels)).
 CutPursuitResult octree_cut_pursuit(const MatrixXdR& P, const Graph& g, int levels, Progress* progress = nullptr);
 
+/// The same without a graph (what the filter runs): alpha = 0, so no edge enters; on the
+/// edgeless graph of P with unit 1, energies are in P's units.
+CutPursuitResult octree_cut_pursuit(const MatrixXdR& P, int levels, int threads, Progress* progress = nullptr);
+
 }  // namespace mf

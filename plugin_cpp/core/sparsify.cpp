@@ -202,14 +202,8 @@ CutPursuitResult octree_sparsify(const MatrixXdR& P, const OctreeSparsifyOptions
 namespace {
 CutPursuitResult octree_unscaled(const MatrixXdR& P, const OctreeSparsifyOptions& opt, Progress* progress) {
   // No graph: with alpha = 0 its edges enter nothing, and a kNN graph was 99 % of the time (19.5
-  // of 19.6 s on 100,000 points in 20-D). The unit is 1, so energies are in the input's units
-  // (times 2^e when rescaled) and the cells are cut on P - centre exactly as the recursion does.
-  Graph none;
-  none.n = static_cast<int>(P.rows());
-  none.offset.assign(static_cast<size_t>(P.rows()) + 1, 0);
-  CutPursuitOptions o = octree_options(opt.levels);
-  o.threads = opt.threads;
-  CutPursuitResult res = cut_pursuit(P, none, o, progress);
+  // of 19.6 s on 100,000 points in 20-D). Energies in the input's units (times 2^e when rescaled).
+  CutPursuitResult res = octree_cut_pursuit(P, opt.levels, opt.threads, progress);
   set_representatives(P, res, Representative::Mean);
   res.alpha = 0;
   res.solves = 1;
