@@ -196,7 +196,9 @@ def _parts(xyz, gidx, labels, e, L):
     d2 = ((xyz - mean[labels]) ** 2).sum(1)
     data = np.bincount(labels, d2, n_parts)
     order = np.lexsort((gidx, d2, labels))
-    first = order[np.r_[True, labels[order][1:] != labels[order][:-1]]]
+    start = np.ones(len(order), bool)  # first point of each part in the order (none if the tile is empty)
+    start[1:] = labels[order][1:] != labels[order][:-1]
+    first = order[start]
     rep = np.empty(n_parts, np.int64)
     rep[labels[first]] = gidx[first]
     inside = labels[e[:, 0]] == labels[e[:, 1]]

@@ -93,6 +93,27 @@ def test_tiling_invariance(client, scene, one, tmp_path, tiles):
     assert 0.85 < ratio < 1.15, ratio
 
 
+def test_empty_tiles(client, scene, tmp_path):
+    """A cloud that leaves tiles of its bounding box empty (an L-shaped survey; the dragon at 64
+    tiles): those tiles contribute nothing, the others give the one-process result to 0.5 %."""
+    info = lidar.check_lidar(scene)
+    xyz = lidar.read_xyz(scene, 0, N)
+    mid = (xyz.min(0) + xyz.max(0)) / 2
+    keep = np.flatnonzero((xyz[:, 0] < mid[0]) | (xyz[:, 1] < mid[1]))
+    ell = tmp_path / "ell.laz"
+    lidar.copy_records([scene], keep, ell, info.header)
+    grid = tiled.plan_grid([lidar.check_lidar(ell)], tiled.parse_tiles("2x2"))
+    q = xyz[keep]
+    ix = np.clip(((q[:, 0] - grid.x0) // grid.sx).astype(int), 0, grid.nx - 1)
+    iy = np.clip(((q[:, 1] - grid.y0) // grid.sy).astype(int), 0, grid.ny - 1)
+    assert np.bincount(iy * grid.nx + ix, minlength=grid.count).min() == 0  # a tile is empty
+    r = mf.sparsify(q, alpha=ALPHA, representative="nearest_input")
+    t = _run(client, ell, tmp_path, tiles="2x2")
+    assert t.sizes.sum() == len(keep)
+    assert abs(t.energy / r.energy[-1] - 1) < 0.005, (t.energy, r.energy[-1])
+    assert abs(t.count / len(r.points) - 1) < 0.03, (t.count, len(r.points))
+
+
 def test_attributes_of_representatives_round_trip(client, scene, tmp_path):
     t = _run(client, scene, tmp_path, tiles="2x2")
     a, b = laspy.read(scene), laspy.read(tmp_path / "out.laz")
