@@ -132,6 +132,20 @@ def test_folding_free_update_folds_less_than_orthogonality(name, sigma, meshes, 
     assert sum(ff) == 0, (ff, orth)
 
 
+def test_folding_free_update_restarts_when_its_line_search_fails():
+    """fandisk-noisy-0.7 (strong noise, many faces turned over): L-BFGS's line search fails after
+    one step from the noisy vertices (the curvature memory is poor there), which left the mesh at
+    47 degrees of normal error against 8.7 for the filtered normals it follows. The update
+    restarts from the best point with an empty memory while that lowers (30)."""
+    V, F = load_data("fandisk-noisy-0.7")
+    C, _ = load_data("fandisk")
+    r = mf.denoise(V, F, "normals_only", threads=1)
+    a = _core.update_vertices(V, F.astype(np.int32), r.normals, "folding_free")
+    err = mf.denoising_error(a["V"], F, C, F)["mean_angle_deg"]
+    assert err < 9.0, err
+    assert a["vertex_energy"][-1] < 1.5 * a["vertex_energy"][0]  # energies are negative: -2931 -> -4783
+
+
 # ----------------------------------------------------------------------------- determinism
 
 def test_thread_count_does_not_change_result(meshes):

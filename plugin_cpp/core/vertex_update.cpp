@@ -133,11 +133,24 @@ struct FoldingFreeFunctor {
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x;
   double g0 = 0;  // the first gradient norm
-  int evaluations = 0;
+  int evaluations = 0;  // with a gradient norm seen (progress)
+  int calls = 0;        // energy evaluations
   double reached = 0;  // fraction of the run, reported before each evaluation
+  // Local problems: x is the head of *frame (the free vertices), the rest of it stays fixed.
+  std::vector<double>* frame = nullptr;
+  std::vector<double> frame_grad;
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     if (progress) progress->report(static_cast<int>(100 * std::min(1.0, reached)), "folding-free vertex update");
-    const double e = energy(x.data(), grad.data());
+    double e = 0;
+    ++calls;
+    if (frame) {
+      std::copy(x.data(), x.data() + x.size(), frame->begin());
+      frame_grad.resize(frame->size());
+      e = energy(frame->data(), frame_grad.data());
+      std::copy(frame_grad.begin(), frame_grad.begin() + x.size(), grad.data());
+    } else {
+      e = energy(x.data(), grad.data());
+    }
     if (progress && std::isfinite(e)) {
       const double g = grad.norm();
       if (evaluations++ == 0) g0 = g;
@@ -155,6 +168,11 @@ struct FoldingFreeFunctor {
 };
 
 constexpr int kRepairRounds = 3;
+// Rings of vertices around the moved ones that the local rounds also free: with none, strong noise
+// (0.5-0.7 h) lost 1-4 % of mean angle error against rounds on the whole mesh (the region around a
+// fold could not relax); 4 rings recover it to within 1 % (block random 0.5: 4.73 against 4.72;
+// docs/denoising.md) at no measurable cost on the dragon.
+constexpr int kFreeRings = 4;
 
 // Faces of (x, F) turned by more than 90 degrees from N (zero-area faces do not count); with
 // `mark`, marks their vertices.
@@ -198,6 +216,50 @@ void move_to_neighbour_centroids(Eigen::VectorXd& x, const MatrixX3iR& F, const 
     if (count[v] > 0) X.row(v) = sum.row(v) / count[v];
 }
 
+
+// The part of (30) that moves when only the marked vertices do: the faces with a marked corner
+// and every vertex they use, marked ones first (the variables), then the fixed ones. The terms
+// left out are constant, so minimising this over the marked vertices minimises (30) over them.
+struct LocalProblem {
+  std::vector<int> vertex;  // local -> global, the `free_count` marked vertices first
+  Eigen::Index free_count = 0;
+  MatrixX3iR F;
+  Field3 N;
+  Eigen::VectorXd s;
+  std::vector<double> anchor, X;  // local row-major #vertex by 3: the anchor, the current positions
+};
+
+LocalProblem local_problem(const Eigen::VectorXd& x, const double* anchor, const MatrixX3iR& F, const Field3& N,
+                           const Eigen::VectorXd& s, const std::vector<char>& mark) {
+  LocalProblem p;
+  std::vector<int> local(mark.size(), -1);
+  for (size_t v = 0; v < mark.size(); ++v)
+    if (mark[v]) local[v] = static_cast<int>(p.vertex.size()), p.vertex.push_back(static_cast<int>(v));
+  p.free_count = static_cast<Eigen::Index>(p.vertex.size());
+  std::vector<Eigen::Index> faces;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (mark[F(f, 0)] || mark[F(f, 1)] || mark[F(f, 2)]) faces.push_back(f);
+  for (const Eigen::Index f : faces)
+    for (int k = 0; k < 3; ++k)
+      if (local[F(f, k)] < 0) local[F(f, k)] = static_cast<int>(p.vertex.size()), p.vertex.push_back(F(f, k));
+  const Eigen::Index nf = static_cast<Eigen::Index>(faces.size());
+  p.F.resize(nf, 3);
+  p.N.resize(nf, 3);
+  p.s.resize(nf);
+  for (Eigen::Index i = 0; i < nf; ++i) {
+    for (int k = 0; k < 3; ++k) p.F(i, k) = local[F(faces[i], k)];
+    p.N.row(i) = N.row(faces[i]);
+    p.s[i] = s[faces[i]];
+  }
+  p.anchor.resize(3 * p.vertex.size());
+  p.X.resize(3 * p.vertex.size());
+  for (size_t i = 0; i < p.vertex.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      p.anchor[3 * i + c] = anchor[3 * p.vertex[i] + c];
+      p.X[3 * i + c] = x[3 * p.vertex[i] + c];
+    }
+  return p;
+}
 }  // namespace
 
 void VertexUpdateOptions::validate() const {
@@ -256,41 +318,56 @@ VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, cons
       for (int k = 0; k < 3; ++k) Fc(f, k) = id[F(f, k)];
     MatrixXdR Vc(nu, 3);
     for (Eigen::Index i = 0; i < nu; ++i) Vc.row(i) = Vin.row(used[i]);
-    LBFGSpp::LBFGSParam<double> param;
-    param.m = 6;
-    param.epsilon = 1e-6 * std::sqrt(static_cast<double>(nu));
-    param.epsilon_rel = 0;
-    param.past = 1;
-    param.delta = 1e-10;
-    param.max_iterations = opt.iterations;
-    param.max_linesearch = 40;
-    LBFGSpp::LBFGSSolver<double> solver(param);
-    FoldingFreeEnergy energy(Fc, Nt, s, Vc.data(), nu, opt.eta, thread_count(opt.threads));
-    // L-BFGS from x; returns the iterations run and leaves the best point seen in x.
-    auto minimize = [&](Eigen::VectorXd& x) {
-      FoldingFreeFunctor fun(energy, progress, opt.iterations, param.epsilon);
-      double fx = 0;
-      int its = opt.iterations;
-      try {
-        its = solver.minimize(fun, x, fx);
-      } catch (const Cancelled&) {
-        throw;
-      } catch (const std::exception&) {
-        // Line search could not progress (at a minimum up to rounding): keep the best point seen.
+    // L-BFGS on `energy` from x (the free vertices' coordinates, the head of *frame if given);
+    // returns the iterations run and leaves the best point seen in x. When the line search fails
+    // (a poor curvature memory far from the minimum: fandisk-noisy-0.7 stopped after a few steps
+    // at 47 degrees of error), L-BFGS restarts from the best point with an empty memory, as long
+    // as each start lowers the energy and the iteration budget lasts (a failed start counts its
+    // energy evaluations as iterations).
+    auto minimize = [&](FoldingFreeEnergy& energy, Eigen::VectorXd& x, std::vector<double>* frame) {
+      LBFGSpp::LBFGSParam<double> param;
+      param.m = 6;
+      param.epsilon = 1e-6 * std::sqrt(static_cast<double>(x.size() / 3));
+      param.epsilon_rel = 0;
+      param.past = 1;
+      param.delta = 1e-10;
+      param.max_linesearch = 40;
+      int its = 0;
+      double before = std::numeric_limits<double>::max();
+      while (its < opt.iterations) {
+        param.max_iterations = opt.iterations - its;
+        LBFGSpp::LBFGSSolver<double> solver(param);
+        FoldingFreeFunctor fun(energy, progress, opt.iterations, param.epsilon);
+        fun.frame = frame;
+        double fx = 0;
+        bool failed = false;
+        try {
+          its += solver.minimize(fun, x, fx);
+        } catch (const Cancelled&) {
+          throw;
+        } catch (const std::exception&) {
+          failed = true;  // the line search could not progress
+          its += std::max(1, fun.calls);
+        }
+        if (fun.best_x.size() == x.size()) x = fun.best_x;
+        if (!failed || !(fun.best < before - 1e-12 * std::abs(before))) break;
+        before = fun.best;
       }
-      if (fun.best_x.size() == x.size()) x = fun.best_x;
-      return its;
+      return std::min(its, opt.iterations);
     };
+    const int nt = thread_count(opt.threads);
+    FoldingFreeEnergy energy(Fc, Nt, s, Vc.data(), nu, opt.eta, nt);
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(Vc.data(), Vc.size());
     res.energy.push_back(ff_energy(x.data(), Fc, Nt, s, Vc.data(), nu, opt.eta, nullptr));
     if (opt.iterations > 0) {
       {
         Progress::Span span(progress, 0, 85);
-        res.iterations = minimize(x);
+        res.iterations = minimize(energy, x, nullptr);
       }
       // Not in the paper: L-BFGS can stop in a local minimum with a few faces still turned over
       // (block, sigma 0.4: up to 18 of 17,550). Their vertices move to the centroid of their
-      // neighbours and L-BFGS resumes (same anchor); a round is kept only if it folds fewer.
+      // neighbours and L-BFGS resumes on those vertices alone (the rest fixed: the cost follows
+      // the folded region, not the mesh); a round is kept only if it folds fewer.
       int folds = folded_faces(x, Fc, Nt, nullptr);
       std::vector<char> moved(static_cast<size_t>(nu));
       // Round r moves the vertices of the folded faces and r rings around them.
@@ -300,8 +377,15 @@ VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, cons
         for (int r = 0; r < round; ++r) grow_by_one_ring(Fc, moved);
         move_to_neighbour_centroids(y, Fc, moved);
         Progress::Span span(progress, 85 + 5 * round, 90 + 5 * round, "repairing folded faces");
-        const int its = minimize(y);
-        res.iterations += its;
+        std::vector<char> free = moved;  // the moved vertices and kFreeRings rings around them
+        for (int r = 0; r < kFreeRings; ++r) grow_by_one_ring(Fc, free);
+        LocalProblem lp = local_problem(y, Vc.data(), Fc, Nt, s, free);
+        FoldingFreeEnergy local(lp.F, lp.N, lp.s, lp.anchor.data(), static_cast<Eigen::Index>(lp.vertex.size()),
+                                opt.eta, nt);
+        Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(lp.X.data(), 3 * lp.free_count);
+        res.iterations += minimize(local, z, &lp.X);
+        for (Eigen::Index i = 0; i < lp.free_count; ++i)
+          for (int c = 0; c < 3; ++c) y[3 * lp.vertex[i] + c] = z[3 * i + c];
         const int f2 = folded_faces(y, Fc, Nt, nullptr);
         if (f2 >= folds) continue;
         x = std::move(y);
