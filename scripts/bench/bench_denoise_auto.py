@@ -3,6 +3,7 @@ pymeshlab's Taubin and two-step smoothing at their defaults and at the best of a
 
     nice -n 5 python3 scripts/bench/bench_denoise_auto.py [--only peers|peer-defaults|ours|grid|pictures|table]
                                                             [--cache FILE] [--cases SUBSTR,...]
+                                                            [--methods high_order,laplacian]
 
 Cases: the 14 third-party noisy/clean pairs of ../shared/data, and synthetic noise on block,
 fandisk, part-lp, joint and bunny-gmnf: Gaussian in random directions of 0.1, 0.2, 0.3, 0.5 and
@@ -111,10 +112,11 @@ def peers(c, Vn, V, F, grids=True):
     return out
 
 
-def ours(c, Vn, V, F):
-    """Every denoiser with no parameter named: its automatic values (docs/denoising_auto.md)."""
-    out = {}
-    for m in OURS:
+def ours(c, Vn, V, F, methods=OURS, out=None):
+    """Every denoiser (or `methods`) with no parameter named: its automatic values
+    (docs/denoising_auto.md); updates `out` when given (the other methods' cached rows stay)."""
+    out = {} if out is None else out
+    for m in methods:
         t = time.perf_counter()
         r = mf.denoise(Vn, F, m, threads=1)
         res = metrics(r.V, V, F, r.normals if m == "normals_only" else None)
@@ -220,6 +222,7 @@ def main():
     ap.add_argument("--cache", default="/tmp/bench_denoise_auto.json")
     ap.add_argument("--cases", default="")
     ap.add_argument("--pictures", default="docs/images")
+    ap.add_argument("--methods", default=",".join(OURS), help="the stage `ours` for these denoisers only")
     a = ap.parse_args()
     select = [s for s in a.cases.split(",") if s]
     allcases = cases()
@@ -243,7 +246,7 @@ def main():
         if a.only == "peer-defaults" and "peers" not in r:  # the grids take minutes a case
             r["peers"] = peers(c, Vn, V, F, grids=False)
         if a.only in ("all", "ours"):
-            r["ours"] = ours(c, Vn, V, F)
+            r["ours"] = ours(c, Vn, V, F, a.methods.split(","), r.get("ours"))
         if a.only in ("all", "grid") and "grid" not in r:
             r["grid"] = who_grid(c, Vn, V, F)
         if a.only in ("all", "pictures") and "noisy" in c:
