@@ -261,6 +261,12 @@ def _region(scratch, t):
 def _tile_graph(scratch, t, grid, k):
     xyz, gidx = _region(scratch, t)
     core = grid.core_of(xyz) == t
+    # The graph of a tile is built once per bucketing (the scale or search pass, then pass 1 read
+    # it): it lives in the bucket folder, which a re-bucketing with a wider halo removes.
+    cached = Path(scratch, "bucket", "graph", f"{t}_{k}.npz")
+    if cached.exists():
+        with np.load(cached) as a:
+            return xyz, gidx, core, a["e"].astype(np.int64)
     e, kdist = _knn_edges(xyz, k)
     # the edges at the core are those of the whole cloud when the kNN balls of the core points and
     # of their neighbours lie inside the region (the cloud's outer boundary needs no room)
@@ -281,6 +287,8 @@ def _tile_graph(scratch, t, grid, k):
         needed = 2 * float(kdist[need].max())
         raise HaloError(f"tile {t}: the halo ({grid.halo:g}) is too narrow for the kNN graph at the tile's border "
                         f"(neighbours up to {kdist[need].max():g} away); give a halo of {needed:.3g} or more", needed)
+    cached.parent.mkdir(parents=True, exist_ok=True)
+    _save(cached, e=e.astype(np.int32 if len(xyz) < 2**31 else np.int64))
     return xyz, gidx, core, e
 
 
