@@ -564,6 +564,8 @@ def sparsify_tiled(paths, out=None, *, client=None, tiles=(4, 4), alpha=None, ta
         client = Client(cluster)
     try:
         for attempt in range(3):
+            # a scratch folder given by the caller may hold an earlier call's buckets and graphs
+            shutil.rmtree(scratch / "bucket", ignore_errors=True)
             try:
                 return _pipeline(client, paths, infos, total, grid, out, alpha, target_points, representative,
                                  k, merge, scratch, progress, retries, threads, chunk, t0)
@@ -571,7 +573,6 @@ def sparsify_tiled(paths, out=None, *, client=None, tiles=(4, 4), alpha=None, ta
                 if halo is not None or attempt == 2:
                     raise
                 # the default halo was too narrow for sparse parts of this cloud: bucket again, wider
-                shutil.rmtree(scratch / "bucket", ignore_errors=True)
                 grid = replace(grid, halo=1.25 * e.needed)
     finally:
         if own_client:

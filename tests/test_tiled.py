@@ -114,6 +114,21 @@ def test_empty_tiles(client, scene, tmp_path):
     assert abs(t.count / len(r.points) - 1) < 0.03, (t.count, len(r.points))
 
 
+def test_a_reused_scratch_folder_holds_nothing_of_an_earlier_call(client, scene, tmp_path):
+    """The buckets and cached tile graphs of a call with more points must not leak into the next
+    call given the same scratch folder."""
+    info = lidar.check_lidar(scene)
+    half = tmp_path / "half.laz"
+    lidar.copy_records([scene], np.arange(N // 2), half, info.header)
+    fresh = _run(client, half, tmp_path, tiles="2x2", chunk=5000)
+    scratch = tmp_path / "scratch"
+    _run(client, scene, tmp_path, tiles="2x2", scratch=scratch, chunk=5000)  # 6 chunks, then 3
+    again = _run(client, half, tmp_path, tiles="2x2", scratch=scratch, chunk=5000)
+    assert again.sizes.sum() == N // 2
+    assert np.array_equal(again.representatives, fresh.representatives)
+    assert again.energy == fresh.energy
+
+
 def test_attributes_of_representatives_round_trip(client, scene, tmp_path):
     t = _run(client, scene, tmp_path, tiles="2x2")
     a, b = laspy.read(scene), laspy.read(tmp_path / "out.laz")
