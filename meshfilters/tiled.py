@@ -531,6 +531,8 @@ def sparsify_tiled(paths, out=None, *, client=None, tiles=(4, 4), alpha=None, ta
     representative "nearest_input" (records of input points) or "mean" (their coordinates replaced
                    by the part means)
     halo           halo width in the cloud's units (default 0.2 of the smaller tile side)
+    scratch        folder the workers share for intermediate files (default: a temporary folder,
+                   removed at the end); its bucket/, p1/, p2/ and p3.npz are overwritten
     """
     t0 = time.time()
     if isinstance(paths, (str, os.PathLike)):
