@@ -216,7 +216,6 @@ void move_to_neighbour_centroids(Eigen::VectorXd& x, const MatrixX3iR& F, const 
     if (count[v] > 0) X.row(v) = sum.row(v) / count[v];
 }
 
-
 // The part of (30) that moves when only the marked vertices do: the faces with a marked corner
 // and every vertex they use, marked ones first (the variables), then the fixed ones. The terms
 // left out are constant, so minimising this over the marked vertices minimises (30) over them.
@@ -320,8 +319,8 @@ VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, cons
     for (Eigen::Index i = 0; i < nu; ++i) Vc.row(i) = Vin.row(used[i]);
     // L-BFGS on `energy` from x (the free vertices' coordinates, the head of *frame if given);
     // returns the iterations run and leaves the best point seen in x. When the line search fails
-    // (a poor curvature memory far from the minimum: fandisk-noisy-0.7 stopped after a few steps
-    // at 47 degrees of error), L-BFGS restarts from the best point with an empty memory, as long
+    // (a poor curvature memory far from the minimum: fandisk-noisy-0.7 stopped after one step at
+    // 47 degrees of error), L-BFGS restarts from the best point with an empty memory, as long
     // as each start lowers the energy and the iteration budget lasts (a failed start counts its
     // energy evaluations as iterations).
     auto minimize = [&](FoldingFreeEnergy& energy, Eigen::VectorXd& x, std::vector<double>* frame) {
@@ -366,8 +365,9 @@ VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, cons
       }
       // Not in the paper: L-BFGS can stop in a local minimum with a few faces still turned over
       // (block, sigma 0.4: up to 18 of 17,550). Their vertices move to the centroid of their
-      // neighbours and L-BFGS resumes on those vertices alone (the rest fixed: the cost follows
-      // the folded region, not the mesh); a round is kept only if it folds fewer.
+      // neighbours and L-BFGS resumes on those vertices and kFreeRings rings around them (the rest
+      // fixed: the cost follows the folded region, not the mesh); a round is kept only if it folds
+      // fewer.
       int folds = folded_faces(x, Fc, Nt, nullptr);
       std::vector<char> moved(static_cast<size_t>(nu));
       // Round r moves the vertices of the folded faces and r rings around them.
