@@ -442,8 +442,8 @@ def _distances(E: Mesh, A: Mesh, parallel: bool):
 
 def _to(P: np.ndarray, target: Mesh, threads: int) -> np.ndarray:
     """Distance of each point of P to target: its surface, or its points for a cloud. The
-    core's tree: exact (libigl's AABB values to 3e-17 on the dragon), 0.47 s against libigl's
-    0.59 s for 300k queries on one thread, and parallel (libigl's Python queries hold the GIL)."""
+    core's tree: exact (libigl's AABB values to 3e-17 on the dragon), faster than libigl's on one
+    thread, and parallel (libigl's Python queries hold the GIL); docs/benchmarks_diff.md."""
     if target.is_cloud:
         cKDTree = _require("scipy.spatial", "scipy").cKDTree
         d, _ = cKDTree(target.V).query(P, k=1, workers=-1 if threads == 0 else 1)

@@ -19,7 +19,7 @@ uint64_t spread3(uint64_t x) {
 }
 }  // namespace
 
-std::vector<int> locality_order(const MatrixXdR& P) {
+std::vector<int> locality_order(const Eigen::Ref<const MatrixXdR>& P) {
   const long long n = P.rows();
   const int dims = static_cast<int>(std::min<Eigen::Index>(3, P.cols()));
   Eigen::RowVectorXd lo = P.leftCols(dims).colwise().minCoeff(), hi = P.leftCols(dims).colwise().maxCoeff();

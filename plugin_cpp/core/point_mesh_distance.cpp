@@ -1,10 +1,12 @@
 #include "point_mesh_distance.h"
 
 #include <algorithm>
+#include <functional>
 #include <limits>
 #include <numeric>
 
 #include "common.h"
+#include "locality_order.h"
 #include "threads.h"
 
 namespace mf {
@@ -53,64 +55,134 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   return a + ab * v + ac * w;
 }
 
-TriangleTree::TriangleTree(const MatrixXdR& V, const MatrixX3iR& F) {
+namespace {
+constexpr int kLeafSize = 4;
+// Levels split on the calling thread before the subtrees below them are built in parallel:
+// 16 subtrees, whatever the thread count, so that the tree is the same for every count.
+constexpr int kSerialDepth = 4;
+
+// The axis of widest spread of the split keys (face corner sums) of order[begin, end).
+int split_axis(const std::vector<Eigen::Vector3d>& sum, const std::vector<int>& order, int begin, int end) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int i = begin; i < end; ++i) {
+    lo = lo.cwiseMin(sum[order[i]]);
+    hi = hi.cwiseMax(sum[order[i]]);
+  }
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  return axis;
+}
+
+void median_split(const std::vector<Eigen::Vector3d>& sum, std::vector<int>& order, int begin, int mid, int end) {
+  const int axis = split_axis(sum, order, begin, end);
+  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end, [&](int x, int y) {
+    const double cx = sum[x][axis], cy = sum[y][axis];
+    return cx != cy ? cx < cy : x < y;
+  });
+}
+
+// Nodes of the tree over m triangles (median splits down to leaves of at most kLeafSize): a
+// function of m alone, so each subtree's id range is known before it is built.
+int node_count(int m) { return m <= kLeafSize ? 1 : 1 + node_count(m / 2) + node_count(m - m / 2); }
+}  // namespace
+
+TriangleTree::TriangleTree(const Eigen::Ref<const MatrixXdR>& V, const MatrixX3iR& F) {
   require(F.rows() > 0, "distance to mesh: the reference mesh has no faces");
   const int nf = static_cast<int>(F.rows());
-  a_.resize(nf);
-  b_.resize(nf);
-  c_.resize(nf);
+  std::vector<Eigen::Vector3d> sum(nf);
   for (int f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k)
       require(F(f, k) >= 0 && F(f, k) < V.rows(), "distance to mesh: face index out of range");
-    a_[f] = V.row(F(f, 0)).transpose();
-    b_[f] = V.row(F(f, 1)).transpose();
-    c_[f] = V.row(F(f, 2)).transpose();
+    sum[f] = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose();
   }
-  order_.resize(nf);
-  std::iota(order_.begin(), order_.end(), 0);
-  nodes_.reserve(2 * static_cast<size_t>(nf) / 4 + 2);
-  build(0, nf);
+  std::vector<int> order(nf);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<Pending> pending;
+  std::vector<int> top;
+  nodes_.emplace_back();
+  split(sum, order, 0, 0, nf, 0, pending, top);
+  // Each subtree's descendants get the next node_count - 1 ids, in the order of `pending`.
+  std::vector<int> first(pending.size());
+  int total = static_cast<int>(nodes_.size());
+  for (size_t k = 0; k < pending.size(); ++k) {
+    first[k] = total;
+    total += node_count(pending[k].end - pending[k].begin) - 1;
+  }
+  nodes_.resize(total);
+  tri_.resize(nf);
+  std::function<void(int, int, int, int&)> build = [&](int id, int begin, int end, int& next) {
+    Node& n = nodes_[id];
+    if (end - begin <= kLeafSize) {
+      n.begin = begin;
+      n.end = end;
+      n.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+      n.hi = -n.lo;
+      for (int i = begin; i < end; ++i) {
+        const int f = order[i];
+        Triangle& t = tri_[i];
+        t = {V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose()};
+        n.lo = n.lo.cwiseMin(t.a).cwiseMin(t.b).cwiseMin(t.c);
+        n.hi = n.hi.cwiseMax(t.a).cwiseMax(t.b).cwiseMax(t.c);
+      }
+      return;
+    }
+    const int mid = begin + (end - begin) / 2;
+    median_split(sum, order, begin, mid, end);
+    n.left = next++;
+    n.right = next++;
+    build(n.left, begin, mid, next);
+    build(n.right, mid, end, next);
+    n.lo = nodes_[n.left].lo.cwiseMin(nodes_[n.right].lo);
+    n.hi = nodes_[n.left].hi.cwiseMax(nodes_[n.right].hi);
+  };
+  const int np = static_cast<int>(pending.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(scoped_threads())
+  for (int k = 0; k < np; ++k) {
+    int next = first[k];
+    build(pending[k].id, pending[k].begin, pending[k].end, next);
+  }
+  for (auto it = top.rbegin(); it != top.rend(); ++it) bound(*it);  // children before parents
 }
 
-int TriangleTree::build(int begin, int end) {
-  const int id = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  Eigen::Vector3d clo = lo, chi = hi;
-  for (int i = begin; i < end; ++i) {
-    const int f = order_[i];
-    lo = lo.cwiseMin(a_[f]).cwiseMin(b_[f]).cwiseMin(c_[f]);
-    hi = hi.cwiseMax(a_[f]).cwiseMax(b_[f]).cwiseMax(c_[f]);
-    const Eigen::Vector3d ctr = (a_[f] + b_[f] + c_[f]) / 3.0;
-    clo = clo.cwiseMin(ctr);
-    chi = chi.cwiseMax(ctr);
+void TriangleTree::split(const std::vector<Eigen::Vector3d>& sum, std::vector<int>& order, int id, int begin,
+                         int end, int depth, std::vector<Pending>& pending, std::vector<int>& top) {
+  if (end - begin <= kLeafSize || depth == kSerialDepth) {
+    pending.push_back({id, begin, end});
+    return;
   }
-  nodes_[id].lo = lo;
-  nodes_[id].hi = hi;
-  if (end - begin <= 4) {
-    nodes_[id].begin = begin;
-    nodes_[id].end = end;
-    return id;
-  }
-  int axis = 0;
-  (chi - clo).maxCoeff(&axis);
   const int mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](int x, int y) {
-    const double cx = a_[x][axis] + b_[x][axis] + c_[x][axis], cy = a_[y][axis] + b_[y][axis] + c_[y][axis];
-    return cx != cy ? cx < cy : x < y;
-  });
-  const int l = build(begin, mid);
-  const int r = build(mid, end);
+  median_split(sum, order, begin, mid, end);
+  top.push_back(id);
+  const int l = static_cast<int>(nodes_.size());
+  nodes_.emplace_back();
+  const int r = static_cast<int>(nodes_.size());
+  nodes_.emplace_back();
   nodes_[id].left = l;
   nodes_[id].right = r;
-  return id;
+  split(sum, order, l, begin, mid, depth + 1, pending, top);
+  split(sum, order, r, mid, end, depth + 1, pending, top);
 }
 
-double TriangleTree::squared_distance(const Eigen::Vector3d& p) const {
+void TriangleTree::bound(int id) {
+  Node& n = nodes_[id];
+  n.lo = nodes_[n.left].lo.cwiseMin(nodes_[n.right].lo);
+  n.hi = nodes_[n.left].hi.cwiseMax(nodes_[n.right].hi);
+}
+
+double TriangleTree::squared_distance(const Eigen::Vector3d& p, int& hint) const {
   auto box_d2 = [&](const Node& n) {
     return (n.lo - p).cwiseMax(p - n.hi).cwiseMax(0.0).squaredNorm();
   };
+  auto tri_d2 = [&](int i) {
+    const Triangle& t = tri_[i];
+    return (closest_point_on_triangle(p, t.a, t.b, t.c) - p).squaredNorm();
+  };
   double best = std::numeric_limits<double>::infinity();
+  int nearest = -1;
+  if (hint >= 0 && hint < static_cast<int>(tri_.size())) {
+    best = tri_d2(hint);
+    nearest = hint;
+  }
   int stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -119,8 +191,11 @@ double TriangleTree::squared_distance(const Eigen::Vector3d& p) const {
     if (box_d2(n) >= best) continue;
     if (n.left < 0) {
       for (int i = n.begin; i < n.end; ++i) {
-        const int f = order_[i];
-        best = std::min(best, (closest_point_on_triangle(p, a_[f], b_[f], c_[f]) - p).squaredNorm());
+        const double d = tri_d2(i);
+        if (d < best) {
+          best = d;
+          nearest = i;
+        }
       }
       continue;
     }
@@ -134,14 +209,33 @@ double TriangleTree::squared_distance(const Eigen::Vector3d& p) const {
       if (dr < best) stack[top++] = n.right;
     }
   }
+  hint = nearest;
   return best;
 }
 
-Eigen::VectorXd squared_distances_to_mesh(const MatrixXdR& P, const MatrixXdR& V, const MatrixX3iR& F) {
+Eigen::VectorXd squared_distances_to_mesh(const Eigen::Ref<const MatrixXdR>& P, const Eigen::Ref<const MatrixXdR>& V,
+                                          const MatrixX3iR& F) {
   const TriangleTree tree(V, F);
-  Eigen::VectorXd d(P.rows());
-#pragma omp parallel for schedule(static) num_threads(scoped_threads())
-  for (Eigen::Index i = 0; i < P.rows(); ++i) d[i] = tree.squared_distance(P.row(i).transpose());
+  const Eigen::Index n = P.rows();
+  Eigen::VectorXd d(n);
+  // Z-order: a thread's static chunk is then a compact region, and each query's hint (the
+  // previous one's nearest triangle) is close. Non-finite points keep the input order.
+  std::vector<int> order;
+  if (P.allFinite()) {
+    order = locality_order(P);
+  } else {
+    order.resize(n);
+    std::iota(order.begin(), order.end(), 0);
+  }
+#pragma omp parallel num_threads(scoped_threads())
+  {
+    int hint = -1;
+#pragma omp for schedule(static)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const int q = order[i];
+      d[q] = tree.squared_distance(P.row(q).transpose(), hint);
+    }
+  }
   return d;
 }
 

@@ -13,26 +13,47 @@ namespace mf {
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
-/// AABB tree over the triangles F (#F by 3) of V (#V by 3); queries are thread-safe.
+/// AABB tree over the triangles F (#F by 3) of V (#V by 3); queries are thread-safe. The
+/// triangles are stored in leaf order, so a leaf's triangles are contiguous in memory; the top
+/// levels are split serially and the subtrees below them built in parallel (the layout does
+/// not depend on the thread count).
 class TriangleTree {
  public:
-  TriangleTree(const MatrixXdR& V, const MatrixX3iR& F);
+  TriangleTree(const Eigen::Ref<const MatrixXdR>& V, const MatrixX3iR& F);
   /// Squared distance from p to the nearest triangle.
-  double squared_distance(const Eigen::Vector3d& p) const;
+  double squared_distance(const Eigen::Vector3d& p) const {
+    int hint = -1;
+    return squared_distance(p, hint);
+  }
+  /// The same, starting from the distance to the triangle `hint` (a value this function left
+  /// there, or -1) and leaving there the nearest triangle found: consecutive queries that are
+  /// near each other then prune most of the tree. The value does not depend on the hint (a
+  /// minimum of the same exact per-triangle distances).
+  double squared_distance(const Eigen::Vector3d& p, int& hint) const;
 
  private:
   struct Node {
     Eigen::Vector3d lo, hi;
     int left = -1, right = -1;  // children, or -1 for a leaf
-    int begin = 0, end = 0;     // leaf: range in order_
+    int begin = 0, end = 0;     // leaf: range in tri_
   };
-  int build(int begin, int end);
-  std::vector<Eigen::Vector3d> a_, b_, c_;
-  std::vector<int> order_;
+  struct Triangle {
+    Eigen::Vector3d a, b, c;
+  };
+  struct Pending {
+    int id, begin, end;
+  };
+  // Splits the top levels on the calling thread; the subtrees below are left in `pending`.
+  void split(const std::vector<Eigen::Vector3d>& sum, std::vector<int>& order, int id, int begin, int end, int depth,
+             std::vector<Pending>& pending, std::vector<int>& top);
+  void bound(int id);
+  std::vector<Triangle> tri_;  // in leaf order
   std::vector<Node> nodes_;
 };
 
 /// Squared distances (#P) from the rows of P (#P by 3) to the mesh (V, F), in parallel.
-Eigen::VectorXd squared_distances_to_mesh(const MatrixXdR& P, const MatrixXdR& V, const MatrixX3iR& F);
+/// Queries run in Z-order (each thread a run of nearby points, each query hinted by the last).
+Eigen::VectorXd squared_distances_to_mesh(const Eigen::Ref<const MatrixXdR>& P, const Eigen::Ref<const MatrixXdR>& V,
+                                          const MatrixX3iR& F);
 
 }  // namespace mf

@@ -164,13 +164,15 @@ void bind_common(nb::module_& m) {
       "Bytes the core expects a filter to need: sparsify or octree (points, dims), denoise or l0 (vertices, faces).");
   m.def(
       "squared_distances_to_mesh",
-      [](nb::DRef<const mf::MatrixXdR> P, nb::DRef<const mf::MatrixXdR> V, nb::DRef<const MatrixXiR> F, int threads) {
+      // Contiguous float64 arrays are used in place (others are converted); the call keeps
+      // them alive while the GIL is released.
+      [](Eigen::Ref<const mf::MatrixXdR> P, Eigen::Ref<const mf::MatrixXdR> V, nb::DRef<const MatrixXiR> F,
+         int threads) {
         if (P.cols() != 3 || V.cols() != 3) throw std::invalid_argument("points and vertices must be #N by 3");
-        const mf::MatrixXdR points = P, vertices = V;
         const mf::MatrixX3iR f = faces(F, "F");
         nb::gil_scoped_release release;
         const mf::ThreadScope scope(threads);
-        return mf::squared_distances_to_mesh(points, vertices, f);
+        return mf::squared_distances_to_mesh(P, V, f);
       },
       nb::arg("points"), nb::arg("V"), nb::arg("F"), nb::arg("threads") = 0,
       "Squared distance from each point to the triangle mesh (V, F): the core's AABB tree, parallel.");

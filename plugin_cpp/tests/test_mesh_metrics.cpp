@@ -7,6 +7,7 @@
 #include "mesh_metrics.h"
 #include "mesh_noise.h"
 #include "point_mesh_distance.h"
+#include "threads.h"
 
 using namespace mf;
 
@@ -72,6 +73,48 @@ TEST(PointMeshDistance, TreeMatchesBruteForce) {
                                                          m.V.row(m.F(f, 2)).transpose()) - p).squaredNorm());
     EXPECT_NEAR(tree.squared_distance(p), brute, 1e-14);
   }
+}
+
+// The hint (the previous query's nearest triangle) and the Z-order of the batch only prune:
+// every value is the same double as an unhinted query's (and brute force's to rounding), for
+// any hint and thread count; a non-finite query point does not disturb the others.
+TEST(PointMeshDistance, HintsAndOrderDoNotChangeValues) {
+  const auto m = mf_test::irregular_sphere(4);
+  const TriangleTree tree(m.V, m.F);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.6, 1.6);
+  MatrixXdR P(400, 3);
+  for (Eigen::Index i = 0; i < P.rows(); ++i) P.row(i) << U(rng), U(rng), U(rng);
+  int hint = -1;
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    const Eigen::Vector3d p = P.row(i).transpose();
+    double brute = std::numeric_limits<double>::infinity();
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      brute = std::min(brute, (closest_point_on_triangle(p, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
+                                                         m.V.row(m.F(f, 2)).transpose()) - p).squaredNorm());
+    const double plain = tree.squared_distance(p);
+    int far_hint = static_cast<int>((i * 7919) % m.F.rows());
+    EXPECT_EQ(tree.squared_distance(p, hint), plain);
+    EXPECT_EQ(tree.squared_distance(p, far_hint), plain);
+    EXPECT_NEAR(plain, brute, 1e-14);
+  }
+  Eigen::VectorXd one, two;
+  {
+    const ThreadScope s(1);
+    one = squared_distances_to_mesh(P, m.V, m.F);
+  }
+  {
+    const ThreadScope s(2);
+    two = squared_distances_to_mesh(P, m.V, m.F);
+  }
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    EXPECT_EQ(one[i], tree.squared_distance(P.row(i).transpose()));
+    EXPECT_EQ(two[i], one[i]);
+  }
+  P(3, 1) = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::VectorXd with_nan = squared_distances_to_mesh(P, m.V, m.F);
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    if (i != 3) EXPECT_EQ(with_nan[i], one[i]);
 }
 
 TEST(PointMeshDistance, ClosestPointRegions) {
