@@ -4,25 +4,63 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
+
+#if defined(__linux__)
+#include <dirent.h>
+#endif
 
 namespace mf {
 namespace {
 
 thread_local int scoped = 0;  // 0: no scope
 
-// Runnable tasks on the machine other than the caller (/proc/loadavg's fourth field, "running/
-// total", counts the reader itself), or 0 when it cannot be read.
-int other_runnable() {
+// Runnable tasks on the machine: /proc/loadavg's fourth field ("running/total"), or -1.
+int system_running() {
   std::FILE* f = std::fopen("/proc/loadavg", "r");
-  if (!f) return 0;
+  if (!f) return -1;
   double l1, l5, l15;
   int running = 0, total = 0;
   const int got = std::fscanf(f, "%lf %lf %lf %d/%d", &l1, &l5, &l15, &running, &total);
   std::fclose(f);
-  return got == 5 ? std::max(0, running - 1) : 0;
+  return got == 5 ? running : -1;
+}
+
+// Runnable tasks on the machine outside this process, or 0 when they cannot be read. This
+// process's own runnable threads (the caller, and the OpenMP workers of the last region, which
+// spin for a while before they sleep) are not "others": counted, they made a call right after
+// another run on one thread on an idle machine (meshfilters diff: 0.67 s against 0.49 s on two).
+int other_runnable() {
+  const int running = system_running();
+  if (running < 0) return 0;
+  return std::max(0, running - std::max(1, own_running_threads()));
 }
 
 }  // namespace
+
+int own_running_threads() {
+  int n = 0;
+#if defined(__linux__)
+  if (DIR* d = opendir("/proc/self/task")) {
+    while (const dirent* e = readdir(d)) {
+      if (e->d_name[0] == '.') continue;
+      const std::string path = std::string("/proc/self/task/") + e->d_name + "/stat";
+      std::FILE* f = std::fopen(path.c_str(), "r");
+      if (!f) continue;  // the thread ended meanwhile
+      char buf[512];
+      const size_t len = std::fread(buf, 1, sizeof(buf) - 1, f);
+      std::fclose(f);
+      buf[len] = 0;
+      // "tid (comm) S ...": the state follows the last ')' (comm may hold spaces and parentheses).
+      const std::string line(buf);
+      const size_t close = line.rfind(')');
+      if (close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'R') ++n;
+    }
+    closedir(d);
+  }
+#endif
+  return n;
+}
 
 int thread_count(int requested) {
   if (requested > 0) return requested;

@@ -7,10 +7,15 @@
 namespace mf {
 
 /// `requested` if > 0. 0 (the default, "all") means the processors this process may run on
-/// that no other runnable task occupies now (/proc/loadavg), at least 1 and at most
+/// that no runnable task of another process occupies now (/proc/loadavg less this process's
+/// runnable threads), at least 1 and at most
 /// omp_get_max_threads() (so a user's OMP_NUM_THREADS=1 is honoured, and a huge one is not
 /// taken literally). Results never depend on the count.
 int thread_count(int requested);
+
+/// This process's threads that are running or runnable now (/proc/self/task/*/stat state R;
+/// the caller is one); 0 where /proc is missing.
+int own_running_threads();
 
 /// While alive, scoped_threads() on the calling thread returns thread_count(requested): the
 /// helpers that take no `threads` of their own (graph builds, orderings, max-flow set-up,

@@ -7,6 +7,9 @@
 #include <dirent.h>
 #include <omp.h>
 
+#include <atomic>
+#include <thread>
+
 #include "mesh_denoise.h"
 #include "mesh_fixtures.h"
 #include "mesh_metrics.h"
@@ -84,4 +87,21 @@ TEST(Threads, DefaultIsAtMostTheProcessors) {
     }
     EXPECT_EQ(scoped_threads(), 2);
   }
+}
+
+// The default count leaves out only other processes' runnable tasks: this process's own (the
+// caller, OpenMP workers still spinning after a region) are not load. A thread in a busy loop
+// is always runnable (state R), so it must be seen, and the caller too.
+TEST(Threads, OwnRunnableThreadsAreSeen) {
+  EXPECT_GE(own_running_threads(), 1);
+  std::atomic<bool> stop{false};
+  std::atomic<long> spins{0};
+  std::thread busy([&] {
+    while (!stop.load(std::memory_order_relaxed)) spins.fetch_add(1, std::memory_order_relaxed);
+  });
+  while (spins.load() == 0) std::this_thread::yield();
+  const int seen = own_running_threads();
+  stop = true;
+  busy.join();
+  EXPECT_GE(seen, 2);
 }
