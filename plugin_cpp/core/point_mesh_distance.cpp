@@ -1,7 +1,6 @@
 #include "point_mesh_distance.h"
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 #include <numeric>
 
@@ -57,114 +56,81 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
 
 namespace {
 constexpr int kLeafSize = 4;
-// Levels split on the calling thread before the subtrees below them are built in parallel:
-// 16 subtrees, whatever the thread count, so that the tree is the same for every count.
-constexpr int kSerialDepth = 4;
-
-// The axis of widest spread of the split keys (face corner sums) of order[begin, end).
-int split_axis(const std::vector<Eigen::Vector3d>& sum, const std::vector<int>& order, int begin, int end) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (int i = begin; i < end; ++i) {
-    lo = lo.cwiseMin(sum[order[i]]);
-    hi = hi.cwiseMax(sum[order[i]]);
-  }
-  int axis = 0;
-  (hi - lo).maxCoeff(&axis);
-  return axis;
-}
-
-void median_split(const std::vector<Eigen::Vector3d>& sum, std::vector<int>& order, int begin, int mid, int end) {
-  const int axis = split_axis(sum, order, begin, end);
-  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end, [&](int x, int y) {
-    const double cx = sum[x][axis], cy = sum[y][axis];
-    return cx != cy ? cx < cy : x < y;
-  });
-}
+// Subtrees below this depth are built as tasks: 16 of them, whatever the thread count.
+constexpr int kTaskDepth = 4;
 
 // Nodes of the tree over m triangles (median splits down to leaves of at most kLeafSize): a
-// function of m alone, so each subtree's id range is known before it is built.
+// function of m alone, so every node's id is known before it is built (preorder: the left
+// child is id + 1, the right one follows the left subtree), and the layout does not depend on
+// the thread count.
 int node_count(int m) { return m <= kLeafSize ? 1 : 1 + node_count(m / 2) + node_count(m - m / 2); }
 }  // namespace
+
+struct TriangleTree::Build {
+  const Eigen::Ref<const MatrixXdR>& V;
+  const MatrixX3iR& F;
+  std::vector<Eigen::Vector3d> sum;  // a + b + c of each face: the split key
+  std::vector<int> order;            // tri_[i] will be face order[i]
+};
 
 TriangleTree::TriangleTree(const Eigen::Ref<const MatrixXdR>& V, const MatrixX3iR& F) {
   require(F.rows() > 0, "distance to mesh: the reference mesh has no faces");
   const int nf = static_cast<int>(F.rows());
-  std::vector<Eigen::Vector3d> sum(nf);
+  Build in{V, F, std::vector<Eigen::Vector3d>(nf), std::vector<int>(nf)};
   for (int f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k)
       require(F(f, k) >= 0 && F(f, k) < V.rows(), "distance to mesh: face index out of range");
-    sum[f] = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose();
+    in.sum[f] = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose();
   }
-  std::vector<int> order(nf);
-  std::iota(order.begin(), order.end(), 0);
-  std::vector<Pending> pending;
-  std::vector<int> top;
-  nodes_.emplace_back();
-  split(sum, order, 0, 0, nf, 0, pending, top);
-  // Each subtree's descendants get the next node_count - 1 ids, in the order of `pending`.
-  std::vector<int> first(pending.size());
-  int total = static_cast<int>(nodes_.size());
-  for (size_t k = 0; k < pending.size(); ++k) {
-    first[k] = total;
-    total += node_count(pending[k].end - pending[k].begin) - 1;
-  }
-  nodes_.resize(total);
+  std::iota(in.order.begin(), in.order.end(), 0);
+  nodes_.resize(node_count(nf));
   tri_.resize(nf);
-  std::function<void(int, int, int, int&)> build = [&](int id, int begin, int end, int& next) {
-    Node& n = nodes_[id];
-    if (end - begin <= kLeafSize) {
-      n.begin = begin;
-      n.end = end;
-      n.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-      n.hi = -n.lo;
-      for (int i = begin; i < end; ++i) {
-        const int f = order[i];
-        Triangle& t = tri_[i];
-        t = {V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(), V.row(F(f, 2)).transpose()};
-        n.lo = n.lo.cwiseMin(t.a).cwiseMin(t.b).cwiseMin(t.c);
-        n.hi = n.hi.cwiseMax(t.a).cwiseMax(t.b).cwiseMax(t.c);
-      }
-      return;
-    }
-    const int mid = begin + (end - begin) / 2;
-    median_split(sum, order, begin, mid, end);
-    n.left = next++;
-    n.right = next++;
-    build(n.left, begin, mid, next);
-    build(n.right, mid, end, next);
-    n.lo = nodes_[n.left].lo.cwiseMin(nodes_[n.right].lo);
-    n.hi = nodes_[n.left].hi.cwiseMax(nodes_[n.right].hi);
-  };
-  const int np = static_cast<int>(pending.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(scoped_threads())
-  for (int k = 0; k < np; ++k) {
-    int next = first[k];
-    build(pending[k].id, pending[k].begin, pending[k].end, next);
-  }
-  for (auto it = top.rbegin(); it != top.rend(); ++it) bound(*it);  // children before parents
+#pragma omp parallel num_threads(scoped_threads())
+#pragma omp single
+  build(in, 0, 0, nf, 0);
 }
 
-void TriangleTree::split(const std::vector<Eigen::Vector3d>& sum, std::vector<int>& order, int id, int begin,
-                         int end, int depth, std::vector<Pending>& pending, std::vector<int>& top) {
-  if (end - begin <= kLeafSize || depth == kSerialDepth) {
-    pending.push_back({id, begin, end});
+void TriangleTree::build(Build& in, int id, int begin, int end, int depth) {
+  Node& n = nodes_[id];
+  if (end - begin <= kLeafSize) {
+    n.begin = begin;
+    n.end = end;
+    n.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    n.hi = -n.lo;
+    for (int i = begin; i < end; ++i) {
+      const int f = in.order[i];
+      Triangle& t = tri_[i];
+      t = {in.V.row(in.F(f, 0)).transpose(), in.V.row(in.F(f, 1)).transpose(), in.V.row(in.F(f, 2)).transpose()};
+      n.lo = n.lo.cwiseMin(t.a).cwiseMin(t.b).cwiseMin(t.c);
+      n.hi = n.hi.cwiseMax(t.a).cwiseMax(t.b).cwiseMax(t.c);
+    }
     return;
   }
+  // Median split along the axis of widest spread of the keys.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int i = begin; i < end; ++i) {
+    lo = lo.cwiseMin(in.sum[in.order[i]]);
+    hi = hi.cwiseMax(in.sum[in.order[i]]);
+  }
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
   const int mid = begin + (end - begin) / 2;
-  median_split(sum, order, begin, mid, end);
-  top.push_back(id);
-  const int l = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
-  const int r = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
-  nodes_[id].left = l;
-  nodes_[id].right = r;
-  split(sum, order, l, begin, mid, depth + 1, pending, top);
-  split(sum, order, r, mid, end, depth + 1, pending, top);
-}
-
-void TriangleTree::bound(int id) {
-  Node& n = nodes_[id];
+  std::nth_element(in.order.begin() + begin, in.order.begin() + mid, in.order.begin() + end, [&](int x, int y) {
+    const double cx = in.sum[x][axis], cy = in.sum[y][axis];
+    return cx != cy ? cx < cy : x < y;
+  });
+  n.left = id + 1;
+  n.right = id + 1 + node_count(mid - begin);
+  if (depth < kTaskDepth) {  // disjoint ranges of order, tri_ and nodes_
+#pragma omp task default(shared)
+    build(in, n.left, begin, mid, depth + 1);
+#pragma omp task default(shared)
+    build(in, n.right, mid, end, depth + 1);
+#pragma omp taskwait
+  } else {
+    build(in, n.left, begin, mid, depth + 1);
+    build(in, n.right, mid, end, depth + 1);
+  }
   n.lo = nodes_[n.left].lo.cwiseMin(nodes_[n.right].lo);
   n.hi = nodes_[n.left].hi.cwiseMax(nodes_[n.right].hi);
 }

@@ -14,9 +14,9 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 /// AABB tree over the triangles F (#F by 3) of V (#V by 3); queries are thread-safe. The
-/// triangles are stored in leaf order, so a leaf's triangles are contiguous in memory; the top
-/// levels are split serially and the subtrees below them built in parallel (the layout does
-/// not depend on the thread count).
+/// triangles are stored in leaf order, so a leaf's triangles are contiguous in memory; the
+/// subtrees of the top levels are built as parallel tasks (the layout does not depend on the
+/// thread count).
 class TriangleTree {
  public:
   TriangleTree(const Eigen::Ref<const MatrixXdR>& V, const MatrixX3iR& F);
@@ -40,13 +40,9 @@ class TriangleTree {
   struct Triangle {
     Eigen::Vector3d a, b, c;
   };
-  struct Pending {
-    int id, begin, end;
-  };
-  // Splits the top levels on the calling thread; the subtrees below are left in `pending`.
-  void split(const std::vector<Eigen::Vector3d>& sum, std::vector<int>& order, int id, int begin, int end, int depth,
-             std::vector<Pending>& pending, std::vector<int>& top);
-  void bound(int id);
+  struct Build;
+  // Splits faces order[begin, end) into the subtree rooted at node `id`; the top levels as tasks.
+  void build(Build& in, int id, int begin, int end, int depth);
   std::vector<Triangle> tri_;  // in leaf order
   std::vector<Node> nodes_;
 };
