@@ -380,7 +380,8 @@ def diff_meshes(expected, actual, tolerances=None, *, defaults: bool = True,
 
     t = time.perf_counter()
     topo_e = None if E.is_cloud else _topology(E.F, E.n_vertices)
-    topo_a = None if A.is_cloud else _topology(A.F, A.n_vertices)
+    topo_a = (None if A.is_cloud else topo_e if same_faces and E.n_vertices == A.n_vertices
+              else _topology(A.F, A.n_vertices))
     for name in ("boundary_loops", "components", "non_manifold_edges"):
         if topo_e is None or topo_a is None:
             put(name, None, note="point cloud")
@@ -423,21 +424,29 @@ def _require(module: str, package: str):
 
 
 def _samples(m: Mesh) -> np.ndarray:
-    """Vertices, then face centroids: the points whose distance to the other mesh counts."""
+    """Vertices, then face centroids: the points whose distance to the other mesh counts (the
+    core's vertices_and_centroids computes the same values for two meshes)."""
     if m.is_cloud:
         return m.V
-    return np.vstack([m.V, m.V[m.F].mean(axis=1)])
+    V, F = m.V, m.F
+    return np.vstack([V, (V[F[:, 0]] + V[F[:, 1]] + V[F[:, 2]]) / 3])  # = V[F].mean(axis=1)
 
 
 def _distances(E: Mesh, A: Mesh, parallel: bool):
     """(d_e2a, d_a2e, #A vertices): absolute distances of each side's samples to the other."""
     if (E.V.shape == A.V.shape and np.array_equal(E.V, A.V)
             and E.n_faces == A.n_faces and (E.is_cloud or np.array_equal(E.F, A.F))):
-        z = np.zeros(len(_samples(E)))
+        z = np.zeros(E.n_vertices + E.n_faces)
         return z, z.copy(), A.n_vertices  # identical: exactly zero
-    PE, PA = _samples(E), _samples(A)
     threads = 0 if parallel else 1
-    return _to(PE, A, threads), _to(PA, E, threads), A.n_vertices
+    if not E.is_cloud and not A.is_cloud:  # both trees and both directions in one core call
+        from . import _core
+
+        sq_e, sq_a = _core.squared_distances_both_ways(
+            *(np.ascontiguousarray(x, dtype=t) for x, t in
+              ((E.V, np.float64), (E.F, np.int32), (A.V, np.float64), (A.F, np.int32))), threads)
+        return np.sqrt(np.maximum(sq_e, 0.0)), np.sqrt(np.maximum(sq_a, 0.0)), A.n_vertices
+    return _to(_samples(E), A, threads), _to(_samples(A), E, threads), A.n_vertices
 
 
 def _to(P: np.ndarray, target: Mesh, threads: int) -> np.ndarray:
@@ -465,22 +474,13 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _face_normals(V: np.ndarray, F: np.ndarray):
-    a = V[F[:, 0]]
-    n = _cross(V[F[:, 1]] - a, V[F[:, 2]] - a)
-    return n, np.sqrt(np.einsum("ij,ij->i", n, n))
-
-
 def _normal_angles(VE: np.ndarray, VA: np.ndarray, F: np.ndarray) -> np.ndarray:
     """Angle in degrees between corresponding face normals; degenerate faces left out."""
-    ne, le = _face_normals(VE, F)
-    na, la = _face_normals(VA, F)
-    keep = (le > 0) & (la > 0)
-    ne, na = ne[keep], na[keep]
-    c = _cross(ne, na)
-    cross = np.sqrt(np.einsum("ij,ij->i", c, c))
-    dot = np.einsum("ij,ij->i", ne, na)
-    return np.degrees(np.arctan2(cross, dot))
+    from . import _core
+
+    return _core.face_normal_angles_deg(np.ascontiguousarray(VE, dtype=np.float64),
+                                        np.ascontiguousarray(VA, dtype=np.float64),
+                                        np.ascontiguousarray(F, dtype=np.int32))
 
 
 def _topology(F: np.ndarray, nv: int) -> dict:

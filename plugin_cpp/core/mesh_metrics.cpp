@@ -71,6 +71,27 @@ double d_local(const MatrixXdR& V, const MatrixX3iR& F) {
   return r;
 }
 
+Eigen::VectorXd face_normal_angles_deg(const Eigen::Ref<const MatrixXdR>& V, const Eigen::Ref<const MatrixXdR>& Vref,
+                                       const MatrixX3iR& F) {
+  require(V.cols() == 3 && Vref.cols() == 3, "normal angles: vertices must be #V by 3");
+  require((F.array() >= 0).all() && (F.array() < std::min(V.rows(), Vref.rows())).all(),
+          "normal angles: face indices out of range");
+  auto normal = [&F](const Eigen::Ref<const MatrixXdR>& X, Eigen::Index f) {
+    const Eigen::Vector3d a = X.row(F(f, 0)).transpose(), b = X.row(F(f, 1)).transpose(),
+                          c = X.row(F(f, 2)).transpose();
+    return Eigen::Vector3d((b - a).cross(c - a));
+  };
+  Eigen::VectorXd out(F.rows());
+  Eigen::Index n = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = normal(V, f), b = normal(Vref, f);
+    if (!(a.norm() > 0 && b.norm() > 0)) continue;
+    out[n++] = std::atan2(a.cross(b).norm(), a.dot(b)) * (180.0 / M_PI);
+  }
+  out.conservativeResize(n);
+  return out;
+}
+
 DenoisingError denoising_error(const MatrixXdR& V, const MatrixX3iR& F, const MatrixXdR& Vref, const MatrixX3iR& Fref) {
   check_basic(V, F, "the mesh");
   check_basic(Vref, Fref, "the reference");

@@ -20,6 +20,12 @@ double msae(const Field3& N, const Field3& Nref);
 /// triangle of the reference mesh (Vref, Fref); the connectivities may differ.
 double ev2(const MatrixXdR& V, const MatrixX3iR& F, const MatrixXdR& Vref, const MatrixX3iR& Fref);
 
+/// The mesh diff's per-face normal angles, degrees: atan2(|n x m|, n . m) of the unnormalised
+/// normals n of (V, F) and m of (Vref, F), for the faces where neither is zero (the others left
+/// out, so the result may be shorter than F). F's indices must be valid in both.
+Eigen::VectorXd face_normal_angles_deg(const Eigen::Ref<const MatrixXdR>& V, const Eigen::Ref<const MatrixXdR>& Vref,
+                                       const MatrixX3iR& F);
+
 /// D_global = min face area / max face area.
 double d_global(const MatrixXdR& V, const MatrixX3iR& F);
 /// D_local = min over faces of (shortest edge / longest edge).

@@ -1,8 +1,11 @@
 #include "point_mesh_distance.h"
 
 #include <algorithm>
+#include <exception>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <utility>
 
 #include "common.h"
 #include "locality_order.h"
@@ -10,9 +13,11 @@
 
 namespace mf {
 
+namespace {
 // Ericson, Real-Time Collision Detection, 5.1.5 (closest point on a triangle by Voronoi regions).
-Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+// Inlined into the tree's queries, where it is a fifth of the time.
+inline __attribute__((always_inline)) Eigen::Vector3d closest_point(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return a;
@@ -52,6 +57,12 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   }
   const double v = vb / sum, w = vc / sum;
   return a + ab * v + ac * w;
+}
+}  // namespace
+
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return closest_point(p, a, b, c);
 }
 
 namespace {
@@ -141,7 +152,7 @@ double TriangleTree::squared_distance(const Eigen::Vector3d& p, int& hint) const
   };
   auto tri_d2 = [&](int i) {
     const Triangle& t = tri_[i];
-    return (closest_point_on_triangle(p, t.a, t.b, t.c) - p).squaredNorm();
+    return (closest_point(p, t.a, t.b, t.c) - p).squaredNorm();
   };
   double best = std::numeric_limits<double>::infinity();
   int nearest = -1;
@@ -179,20 +190,23 @@ double TriangleTree::squared_distance(const Eigen::Vector3d& p, int& hint) const
   return best;
 }
 
+namespace {
+// Z-order: a thread's static chunk is then a compact region, and each query's hint (the
+// previous one's nearest triangle) is close. Non-finite points keep the input order.
+std::vector<int> query_order(const Eigen::Ref<const MatrixXdR>& P) {
+  if (P.allFinite()) return locality_order(P);
+  std::vector<int> order(P.rows());
+  std::iota(order.begin(), order.end(), 0);
+  return order;
+}
+}  // namespace
+
 Eigen::VectorXd squared_distances_to_mesh(const Eigen::Ref<const MatrixXdR>& P, const Eigen::Ref<const MatrixXdR>& V,
                                           const MatrixX3iR& F) {
   const TriangleTree tree(V, F);
   const Eigen::Index n = P.rows();
   Eigen::VectorXd d(n);
-  // Z-order: a thread's static chunk is then a compact region, and each query's hint (the
-  // previous one's nearest triangle) is close. Non-finite points keep the input order.
-  std::vector<int> order;
-  if (P.allFinite()) {
-    order = locality_order(P);
-  } else {
-    order.resize(n);
-    std::iota(order.begin(), order.end(), 0);
-  }
+  const std::vector<int> order = query_order(P);
 #pragma omp parallel num_threads(scoped_threads())
   {
     int hint = -1;
@@ -203,6 +217,59 @@ Eigen::VectorXd squared_distances_to_mesh(const Eigen::Ref<const MatrixXdR>& P, 
     }
   }
   return d;
+}
+
+MatrixXdR vertices_and_centroids(const Eigen::Ref<const MatrixXdR>& V, const MatrixX3iR& F) {
+  const Eigen::Index nv = V.rows(), nf = F.rows();
+  MatrixXdR S(nv + nf, 3);
+  S.topRows(nv) = V;
+  require((F.array() >= 0).all() && (F.array() < nv).all(), "distance to mesh: face index out of range");
+  for (Eigen::Index f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k)
+      S(nv + f, k) = (V(F(f, 0), k) + V(F(f, 1), k) + V(F(f, 2), k)) / 3;  // numpy's mean, bit for bit
+  return S;
+}
+
+std::pair<Eigen::VectorXd, Eigen::VectorXd> squared_distances_both_ways(const Eigen::Ref<const MatrixXdR>& VA,
+                                                                        const MatrixX3iR& FA,
+                                                                        const Eigen::Ref<const MatrixXdR>& VB,
+                                                                        const MatrixX3iR& FB) {
+  struct Side {  // a mesh: its samples, its tree, and the order of its samples' queries
+    const Eigen::Ref<const MatrixXdR>& V;
+    const MatrixX3iR& F;
+    MatrixXdR samples;
+    std::optional<TriangleTree> tree;
+    std::vector<int> order;
+    std::exception_ptr failed;  // an exception must not leave an OpenMP block (bad_alloc)
+  } side[2] = {{VA, FA, {}, {}, {}, {}}, {VB, FB, {}, {}, {}, {}}};
+  // Each side's set-up on a thread of its own: alone, each has serial stretches (the top of the
+  // tree, the sort) that would leave the other thread idle.
+#pragma omp parallel for schedule(static, 1) num_threads(scoped_threads())
+  for (int s = 0; s < 2; ++s) try {
+      const ThreadScope one(1);
+      side[s].samples = vertices_and_centroids(side[s].V, side[s].F);
+      side[s].tree.emplace(side[s].V, side[s].F);
+      side[s].order = query_order(side[s].samples);
+    } catch (...) {
+      side[s].failed = std::current_exception();
+    }
+  for (const Side& x : side)
+    if (x.failed) std::rethrow_exception(x.failed);
+  const Eigen::Index na = side[0].samples.rows(), n = na + side[1].samples.rows();
+  Eigen::VectorXd d[2] = {Eigen::VectorXd(na), Eigen::VectorXd(n - na)};
+#pragma omp parallel num_threads(scoped_threads())
+  {
+    int hint = -1, s = 0;  // a hint is a triangle of the tree of the previous query's side
+    // Dynamic chunks: the two directions cost differently (a noisy surface's samples against
+    // a clean one take longer than the converse); who runs a query never changes its value.
+#pragma omp for schedule(dynamic, 8192)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if ((i < na ? 0 : 1) != s) hint = -1, s = 1 - s;
+      const int q = side[s].order[s == 0 ? i : i - na];
+      d[s][q] = side[1 - s].tree->squared_distance(side[s].samples.row(q).transpose(), hint);
+    }
+  }
+  return {std::move(d[0]), std::move(d[1])};
 }
 
 }  // namespace mf

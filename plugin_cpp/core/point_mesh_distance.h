@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "graph.h"
@@ -51,5 +52,18 @@ class TriangleTree {
 /// Queries run in Z-order (each thread a run of nearby points, each query hinted by the last).
 Eigen::VectorXd squared_distances_to_mesh(const Eigen::Ref<const MatrixXdR>& P, const Eigen::Ref<const MatrixXdR>& V,
                                           const MatrixX3iR& F);
+
+/// The points whose distances the mesh diff measures: the vertices of (V, F), then its face
+/// centroids ((a + b) + c) / 3 (numpy's mean over the corners, bit for bit).
+MatrixXdR vertices_and_centroids(const Eigen::Ref<const MatrixXdR>& V, const MatrixX3iR& F);
+
+/// Squared distances from the samples (vertices_and_centroids) of mesh A to the surface of B,
+/// and from B's samples to A's surface: the same values as two squared_distances_to_mesh calls,
+/// with both trees and both orderings built at once (one per thread) and the queries of both in
+/// one parallel loop.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> squared_distances_both_ways(const Eigen::Ref<const MatrixXdR>& VA,
+                                                                        const MatrixX3iR& FA,
+                                                                        const Eigen::Ref<const MatrixXdR>& VB,
+                                                                        const MatrixX3iR& FB);
 
 }  // namespace mf

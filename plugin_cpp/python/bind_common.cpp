@@ -1,5 +1,6 @@
 // Exceptions, the filter registry (declarations and run_filter) and the utilities every family shares.
 #include <nanobind/eigen/dense.h>
+#include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 #include <omp.h>
@@ -8,6 +9,7 @@
 #include "common.h"
 #include "graph.h"
 #include "memory_guard.h"
+#include "mesh_metrics.h"
 #include "point_mesh_distance.h"
 #include "progress.h"
 #include "registry.h"
@@ -176,6 +178,27 @@ void bind_common(nb::module_& m) {
       },
       nb::arg("points"), nb::arg("V"), nb::arg("F"), nb::arg("threads") = 0,
       "Squared distance from each point to the triangle mesh (V, F): the core's AABB tree, parallel.");
+  m.def(
+      "squared_distances_both_ways",
+      [](Eigen::Ref<const mf::MatrixXdR> VA, nb::DRef<const MatrixXiR> FA, Eigen::Ref<const mf::MatrixXdR> VB,
+         nb::DRef<const MatrixXiR> FB, int threads) {
+        if (VA.cols() != 3 || VB.cols() != 3) throw std::invalid_argument("vertices must be #N by 3");
+        const mf::MatrixX3iR fa = faces(FA, "FA"), fb = faces(FB, "FB");
+        nb::gil_scoped_release release;
+        const mf::ThreadScope scope(threads);
+        return mf::squared_distances_both_ways(VA, fa, VB, fb);
+      },
+      nb::arg("VA"), nb::arg("FA"), nb::arg("VB"), nb::arg("FB"), nb::arg("threads") = 0,
+      "(from A's vertices then face centroids to B's surface, from B's to A's): squared distances.");
+  m.def(
+      "face_normal_angles_deg",
+      [](Eigen::Ref<const mf::MatrixXdR> V, Eigen::Ref<const mf::MatrixXdR> Vref, nb::DRef<const MatrixXiR> F) {
+        const mf::MatrixX3iR f = faces(F, "F");
+        nb::gil_scoped_release release;
+        return mf::face_normal_angles_deg(V, Vref, f);
+      },
+      nb::arg("V"), nb::arg("Vref"), nb::arg("F"),
+      "Angles (degrees) between the face normals of (V, F) and (Vref, F); faces degenerate in either left out.");
   m.def("available_memory", &mf::available_memory,
         "Bytes the core considers available (MemAvailable, cgroup limit, $MESHFILTERS_MEMORY_LIMIT).");
 

@@ -117,6 +117,32 @@ TEST(PointMeshDistance, HintsAndOrderDoNotChangeValues) {
     if (i != 3) EXPECT_EQ(with_nan[i], one[i]);
 }
 
+// Both directions in one call: the same doubles as two one-way calls on the samples (vertices,
+// then centroids), for one and two threads; a bad face index is an exception, not a crash
+// inside the parallel block.
+TEST(PointMeshDistance, BothWaysEqualsTwoOneWayCalls) {
+  const auto a = mf_test::irregular_sphere(3);
+  auto b = mf_test::irregular_sphere(4);
+  b.V *= 1.1;
+  const MatrixXdR SA = vertices_and_centroids(a.V, a.F), SB = vertices_and_centroids(b.V, b.F);
+  ASSERT_EQ(SA.rows(), a.V.rows() + a.F.rows());
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(SA(a.V.rows() + 5, k), (a.V(a.F(5, 0), k) + a.V(a.F(5, 1), k) + a.V(a.F(5, 2), k)) / 3);
+  const Eigen::VectorXd ab = squared_distances_to_mesh(SA, b.V, b.F), ba = squared_distances_to_mesh(SB, a.V, a.F);
+  for (int threads : {1, 2}) {
+    const ThreadScope s(threads);
+    const auto [da, db] = squared_distances_both_ways(a.V, a.F, b.V, b.F);
+    ASSERT_EQ(da.size(), ab.size());
+    ASSERT_EQ(db.size(), ba.size());
+    EXPECT_TRUE((da.array() == ab.array()).all()) << threads;
+    EXPECT_TRUE((db.array() == ba.array()).all()) << threads;
+  }
+  MatrixX3iR bad = b.F;
+  bad(7, 2) = static_cast<int>(b.V.rows());
+  EXPECT_THROW(squared_distances_both_ways(a.V, a.F, b.V, bad), std::invalid_argument);
+  EXPECT_THROW(squared_distances_both_ways(a.V, MatrixX3iR(0, 3), b.V, b.F), std::invalid_argument);
+}
+
 TEST(PointMeshDistance, ClosestPointRegions) {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_TRUE(closest_point_on_triangle({0.2, 0.2, 3}, a, b, c).isApprox(Eigen::Vector3d(0.2, 0.2, 0)));
