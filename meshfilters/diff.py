@@ -485,31 +485,9 @@ def _normal_angles(VE: np.ndarray, VA: np.ndarray, F: np.ndarray) -> np.ndarray:
 
 def _topology(F: np.ndarray, nv: int) -> dict:
     """Boundary loops, connected components (of the faces), non-manifold edges, closedness."""
-    coo_matrix = _require("scipy.sparse", "scipy").coo_matrix
-    connected_components = _require("scipy.sparse.csgraph", "scipy").connected_components
+    from . import _core
 
-    a = F.ravel()
-    b = F[:, [1, 2, 0]].ravel()
-    key = np.sort(np.minimum(a, b) * np.int64(nv) + np.maximum(a, b))
-    start = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    count = np.diff(np.r_[start, len(key)])
-    und = key[start]
-    boundary = und[count == 1]
-    non_manifold = int(np.sum(count > 2))
-
-    def n_components(k: np.ndarray, nodes: np.ndarray) -> int:
-        if len(k) == 0:
-            return 0
-        g = coo_matrix((np.ones(len(k), np.int8), (k // nv, k % nv)), shape=(nv, nv))
-        _, labels = connected_components(g, directed=False)
-        return int(np.count_nonzero(np.bincount(labels[nodes])))
-
-    used = np.flatnonzero(np.bincount(a, minlength=nv))
-    on_boundary = np.unique(np.r_[boundary // nv, boundary % nv])
-    return {"boundary_loops": n_components(boundary, on_boundary),
-            "components": n_components(und, used),
-            "non_manifold_edges": non_manifold,
-            "closed": len(boundary) == 0 and non_manifold == 0}
+    return _core.topology_counts(np.ascontiguousarray(F, dtype=np.int32), nv)
 
 
 def _volume(V: np.ndarray, F: np.ndarray) -> float:

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <vector>
 
 #include "point_mesh_distance.h"
 #include "vertex_update.h"
@@ -90,6 +92,63 @@ Eigen::VectorXd face_normal_angles_deg(const Eigen::Ref<const MatrixXdR>& V, con
   }
   out.conservativeResize(n);
   return out;
+}
+
+TopologyCounts topology_counts(const MatrixX3iR& F, Eigen::Index nv) {
+  require((F.array() >= 0).all() && (F.array() < nv).all(), "topology: face indices out of range");
+  const int n = static_cast<int>(nv);
+  // Undirected edges bucketed by their smaller end (a counting sort: no n log n sort of all of
+  // them), each bucket sorted, so equal edges are adjacent.
+  std::vector<int> start(n + 1, 0), other(3 * F.rows());
+  auto ends = [&F](Eigen::Index f, int k) { return std::minmax(F(f, k), F(f, (k + 1) % 3)); };
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ++start[ends(f, k).first + 1];
+  for (int u = 0; u < n; ++u) start[u + 1] += start[u];
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto [u, v] = ends(f, k);
+      other[fill[u]++] = v;
+    }
+  // Union-find (path halving) over all edges and over the boundary edges.
+  std::vector<int> all(n), boundary(n);
+  std::iota(all.begin(), all.end(), 0);
+  std::iota(boundary.begin(), boundary.end(), 0);
+  auto find = [](std::vector<int>& p, int x) {
+    while (p[x] != x) x = p[x] = p[p[x]];
+    return x;
+  };
+  auto unite = [&find](std::vector<int>& p, int a, int b) {
+    a = find(p, a), b = find(p, b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  };
+  std::vector<char> used(n, 0), on_boundary(n, 0);
+  TopologyCounts t;
+  int boundary_edges = 0;
+  for (int u = 0; u < n; ++u) {
+    std::sort(other.begin() + start[u], other.begin() + start[u + 1]);
+    for (int i = start[u]; i < start[u + 1];) {
+      const int v = other[i];
+      int j = i;
+      while (j < start[u + 1] && other[j] == v) ++j;
+      used[u] = used[v] = 1;
+      unite(all, u, v);
+      if (j - i == 1) {
+        ++boundary_edges;
+        on_boundary[u] = on_boundary[v] = 1;
+        unite(boundary, u, v);
+      } else if (j - i > 2) {
+        ++t.non_manifold_edges;
+      }
+      i = j;
+    }
+  }
+  for (int u = 0; u < n; ++u) {
+    t.components += used[u] && find(all, u) == u;
+    t.boundary_loops += on_boundary[u] && find(boundary, u) == u;
+  }
+  t.closed = boundary_edges == 0 && t.non_manifold_edges == 0;
+  return t;
 }
 
 DenoisingError denoising_error(const MatrixXdR& V, const MatrixX3iR& F, const MatrixXdR& Vref, const MatrixX3iR& Fref) {

@@ -26,6 +26,16 @@ double ev2(const MatrixXdR& V, const MatrixX3iR& F, const MatrixXdR& Vref, const
 Eigen::VectorXd face_normal_angles_deg(const Eigen::Ref<const MatrixXdR>& V, const Eigen::Ref<const MatrixXdR>& Vref,
                                        const MatrixX3iR& F);
 
+/// The mesh diff's topology counts of the faces F (#F by 3) over nv vertices, for any mesh
+/// (non-manifold, repeated vertices: an edge (u, u) is an edge too): edges used by one face
+/// (boundary), by more than two (non-manifold), connected components of the faces, and of the
+/// boundary edges (loops).
+struct TopologyCounts {
+  int boundary_loops = 0, components = 0, non_manifold_edges = 0;
+  bool closed = false;  ///< no boundary and no non-manifold edge
+};
+TopologyCounts topology_counts(const MatrixX3iR& F, Eigen::Index nv);
+
 /// D_global = min face area / max face area.
 double d_global(const MatrixXdR& V, const MatrixX3iR& F);
 /// D_local = min over faces of (shortest edge / longest edge).

@@ -199,6 +199,20 @@ void bind_common(nb::module_& m) {
       },
       nb::arg("V"), nb::arg("Vref"), nb::arg("F"),
       "Angles (degrees) between the face normals of (V, F) and (Vref, F); faces degenerate in either left out.");
+  m.def(
+      "topology_counts",
+      [](nb::DRef<const MatrixXiR> F, long long nv) {
+        const mf::MatrixX3iR f = faces(F, "F");
+        const mf::TopologyCounts t = mf::topology_counts(f, nv);
+        nb::dict d;
+        d["boundary_loops"] = t.boundary_loops;
+        d["components"] = t.components;
+        d["non_manifold_edges"] = t.non_manifold_edges;
+        d["closed"] = t.closed;
+        return d;
+      },
+      nb::arg("F"), nb::arg("nv"),
+      "Boundary loops, connected components, non-manifold edges and closedness of the faces F over nv vertices.");
   m.def("available_memory", &mf::available_memory,
         "Bytes the core considers available (MemAvailable, cgroup limit, $MESHFILTERS_MEMORY_LIMIT).");
 

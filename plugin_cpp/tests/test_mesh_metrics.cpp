@@ -143,6 +143,28 @@ TEST(PointMeshDistance, BothWaysEqualsTwoOneWayCalls) {
   EXPECT_THROW(squared_distances_both_ways(a.V, MatrixX3iR(0, 3), b.V, b.F), std::invalid_argument);
 }
 
+// The diff's topology counts on meshes whose answers are known by hand.
+TEST(TopologyCounts, KnownMeshes) {
+  MatrixX3iR tetra(4, 3);
+  tetra << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  TopologyCounts t = topology_counts(tetra, 5);  // vertex 4 unused: no component of its own
+  EXPECT_EQ(t.components, 1);
+  EXPECT_EQ(t.boundary_loops, 0);
+  EXPECT_EQ(t.non_manifold_edges, 0);
+  EXPECT_TRUE(t.closed);
+  // A quad (two triangles), a lone triangle, three triangles on edge (7, 8), and a face
+  // repeating a vertex (its edge (12, 12) is a boundary edge of a loop of its own).
+  MatrixX3iR F(7, 3);
+  F << 0, 1, 2, 0, 2, 3, 4, 5, 6, 7, 8, 9, 8, 7, 10, 7, 8, 11, 12, 12, 13;
+  t = topology_counts(F, 14);
+  EXPECT_EQ(t.components, 4);
+  EXPECT_EQ(t.boundary_loops, 4);
+  EXPECT_EQ(t.non_manifold_edges, 1);
+  EXPECT_FALSE(t.closed);
+  F(0, 1) = 14;
+  EXPECT_THROW(topology_counts(F, 14), std::invalid_argument);
+}
+
 TEST(PointMeshDistance, ClosestPointRegions) {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_TRUE(closest_point_on_triangle({0.2, 0.2, 3}, a, b, c).isApprox(Eigen::Vector3d(0.2, 0.2, 0)));
