@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "memory_guard.h"
@@ -292,11 +293,11 @@ struct Prepared {
   Field3 Nin;
 };
 
-Prepared prepare(const MatrixXdR& V, const MatrixX3iR& F, Progress* progress) {
+Prepared prepare(const MatrixXdR& V, const MatrixX3iR& F, MeshTopology topo, Progress* progress) {
   Prepared p;
   p.Vn = normalised_vertices(V, F, &p.h);
   if (progress) progress->report(0, "difference operators", true);
-  p.op = face_operators(p.Vn, F);
+  p.op = face_operators(p.Vn, F, std::move(topo));
   p.Nin = face_normals(p.Vn, F);
   return p;
 }
@@ -333,10 +334,10 @@ NormalFilterResult alm_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F,
     r.normals = input_face_normals(w, F, r.normals);
     return r;
   }
-  mesh_topology(V, F, who);  // clear messages before any work
+  MeshTopology topo = mesh_topology(V, F, who);  // clear messages before any work
   require_memory(denoise_memory_estimate(V.rows(), F.rows(), false), who,
                  "simplify the mesh first (pymeshlab: meshing_decimation_quadric_edge_collapse)");
-  const Prepared p = prepare(V, F, progress);
+  const Prepared p = prepare(V, F, std::move(topo), progress);
   SparseMatrixR scratch;
   const AlmProblem pb = model(p.op, scratch);
   NormalFilterResult res = run_alm(pb, p.Nin, opt.alpha, opt.r_p, dynamic_weights, opt.max_iterations, opt.eps,

@@ -43,6 +43,8 @@ struct FaceOperators {
 /// with mesh_topology() (throws std::invalid_argument on bad input; see triangle_mesh.h).
 /// Boundaries and several connected components are handled (components do not interact).
 FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F);
+/// The same from the mesh's topology, already built (and so checked) by mesh_topology(V, F, ...).
+FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopology topo);
 
 /// Inner product (4) of two face fields (#F by c): sum_tau s_tau sum_c a(tau,c) b(tau,c).
 double inner_faces(const FaceOperators& op, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
