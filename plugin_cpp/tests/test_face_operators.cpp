@@ -71,6 +71,26 @@ TEST(FaceOperators, LaplacianIsDivergenceOfGradient) {
   }
 }
 
+// A double-sided triangle (two faces on the same three edges, opposite orientations): every
+// neighbour of a face is the other face, so rows list a column more than once and the entries
+// must add up (grad2 row: 1 + 1 on the other face, -2 on its own).
+TEST(FaceOperators, RepeatedColumnsAddUp) {
+  MatrixXdR V(3, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  MatrixX3iR F(2, 3);
+  F << 0, 1, 2, 0, 2, 1;
+  const FaceOperators op = face_operators(V, F);
+  for (int l = 0; l < op.num_lines(); ++l) {
+    EXPECT_EQ(op.grad2.row(l).nonZeros(), 2) << l;
+    EXPECT_EQ(op.grad2.coeff(l, 1 - l / 3), 2.0) << l;
+    EXPECT_EQ(op.grad2.coeff(l, l / 3), -2.0) << l;
+  }
+  const Eigen::VectorXd u = (Eigen::VectorXd(2) << 1.0, -3.0).finished();
+  EXPECT_LT(((op.laplacian - SparseMatrixR(op.div * op.grad)) * u).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::MatrixXd p = random_field(op.num_lines(), 1, 3);
+  EXPECT_LT(rel(inner_lines(op, op.grad2 * u, p), inner_faces(op, u, op.grad2_adjoint * p)), 1e-12);
+}
+
 TEST(FaceOperators, JumpAndSecondDifferenceValues) {
   const auto m = mf_test::torus(6, 5);
   const FaceOperators op = face_operators(m.V, m.F);
