@@ -39,6 +39,21 @@ inline bool face_term(const double* X, const MatrixX3iR& F, const Field3& N, con
   return true;
 }
 
+// The corners (3 f + k) of each vertex v, in increasing face order: corner[start[v] ..
+// start[v + 1]). Sums gathered per vertex over them add in the order a sequential scatter over
+// the faces does, so a parallel gather gives the same bits.
+struct VertexCorners {
+  std::vector<int> start, corner;
+  VertexCorners(const MatrixX3iR& F, Eigen::Index nv) : start(static_cast<size_t>(nv) + 1, 0), corner(3 * static_cast<size_t>(F.rows())) {
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) ++start[F(f, k) + 1];
+    for (Eigen::Index v = 0; v < nv; ++v) start[v + 1] += start[v];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) corner[fill[F(f, k)]++] = static_cast<int>(3 * f + k);
+  }
+};
+
 // Evaluator of (30) and its gradient on raw row-major #V by 3 arrays. The face terms are made in
 // parallel and the gradient gathered per vertex over its corners in increasing face order, the
 // order a sequential scatter over the faces adds them in, and the two sums run sequentially: the
@@ -51,22 +66,15 @@ struct FoldingFreeEnergy {
   Eigen::Index nv;
   double eta;
   int nt;
-  std::vector<int> start, corner;  // corners (3 f + k) of vertex v: corner[start[v] .. start[v + 1])
+  VertexCorners corners;
   std::vector<double> term, grad;  // per face: the term, and 9 gradient entries (with a gradient)
   std::vector<char> ok;            // per face: of positive area
 
   FoldingFreeEnergy(const MatrixX3iR& F_, const Field3& N_, const Eigen::VectorXd& s_, const double* Vin_,
                     Eigen::Index nv_, double eta_, int nt_)
-      : F(F_), N(N_), s(s_), Vin(Vin_), nv(nv_), eta(eta_), nt(nt_), start(static_cast<size_t>(nv_) + 1, 0),
-        corner(3 * static_cast<size_t>(F_.rows())), term(static_cast<size_t>(F_.rows())),
-        grad(9 * static_cast<size_t>(F_.rows())), ok(static_cast<size_t>(F_.rows())) {
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) ++start[F(f, k) + 1];
-    for (Eigen::Index v = 0; v < nv; ++v) start[v + 1] += start[v];
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) corner[fill[F(f, k)]++] = static_cast<int>(3 * f + k);
-  }
+      : F(F_), N(N_), s(s_), Vin(Vin_), nv(nv_), eta(eta_), nt(nt_), corners(F_, nv_),
+        term(static_cast<size_t>(F_.rows())), grad(9 * static_cast<size_t>(F_.rows())),
+        ok(static_cast<size_t>(F_.rows())) {}
 
   double operator()(const double* X, double* G) {
     const Eigen::Index nf = F.rows();
@@ -83,8 +91,8 @@ struct FoldingFreeEnergy {
       for_chunks(nt, nv, [&](Eigen::Index b, Eigen::Index end) {
         for (Eigen::Index v = b; v < end; ++v) {
           double g0 = 0, g1 = 0, g2 = 0;
-          for (int q = start[v]; q < start[v + 1]; ++q) {
-            const int c = corner[q];
+          for (int q = corners.start[v]; q < corners.start[v + 1]; ++q) {
+            const int c = corners.corner[q];
             const double* gc = grad.data() + 9 * (c / 3) + 3 * (c % 3);
             if (!ok[c / 3]) continue;  // zero-area face: no contribution
             g0 -= gc[0];
@@ -113,14 +121,19 @@ double ff_energy(const double* X, const MatrixX3iR& F, const Field3& N, const Ei
   return E(X, G);
 }
 
-double orthogonality_energy(const MatrixXdR& X, const MatrixX3iR& F, const Field3& N, const Eigen::VectorXd& s) {
-  double e = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const double d = N.row(f).dot(X.row(F(f, k)) - X.row(F(f, (k + 1) % 3)));
-      e += s[f] * d * d;
-    }
-  return e;
+// In fixed chunks added in order (the same value for any thread count): evaluated after every
+// step, it cost as much as the step itself.
+double orthogonality_energy(const MatrixXdR& X, const MatrixX3iR& F, const Field3& N, const Eigen::VectorXd& s,
+                            int nt) {
+  return sum_chunks(nt, F.rows(), [&](Eigen::Index b, Eigen::Index end) {
+    double e = 0;
+    for (Eigen::Index f = b; f < end; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const double d = N.row(f).dot(X.row(F(f, k)) - X.row(F(f, (k + 1) % 3)));
+        e += s[f] * d * d;
+      }
+    return e;
+  });
 }
 
 struct FoldingFreeFunctor {
@@ -400,21 +413,29 @@ VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, cons
     ring.setZero();
     for (Eigen::Index f = 0; f < F.rows(); ++f)
       for (int k = 0; k < 3; ++k) ring[F(f, k)] += s[f];
-    MatrixXdR D(V.rows(), 3);
-    res.energy.push_back(orthogonality_energy(X, F, Nt, s));
+    // Each corner's step factor s_f n_f . (bc_f - x_i) from the old vertices, then each vertex
+    // gathers its corners' steps (the serial scatter's sums, bit for bit) and moves.
+    const int nt = thread_count(opt.threads);
+    const VertexCorners corners(F, V.rows());
+    std::vector<double> step(3 * static_cast<size_t>(F.rows()));
+    res.energy.push_back(orthogonality_energy(X, F, Nt, s, nt));
     for (int it = 0; it < opt.iterations; ++it) {
       if (progress) progress->report(static_cast<int>(100.0 * it / std::max(1, opt.iterations)), "orthogonality vertex update");
-      D.setZero();
-      for (Eigen::Index f = 0; f < F.rows(); ++f) {
-        const Eigen::RowVector3d bc = (X.row(F(f, 0)) + X.row(F(f, 1)) + X.row(F(f, 2))) / 3.0;
-        for (int k = 0; k < 3; ++k) {
-          const int i = F(f, k);
-          D.row(i) += s[f] * Nt.row(f).dot(bc - X.row(i)) * Nt.row(f);
+      for_chunks(nt, F.rows(), [&](Eigen::Index b, Eigen::Index e) {
+        for (Eigen::Index f = b; f < e; ++f) {
+          const Eigen::RowVector3d bc = (X.row(F(f, 0)) + X.row(F(f, 1)) + X.row(F(f, 2))) / 3.0;
+          for (int k = 0; k < 3; ++k) step[3 * f + k] = s[f] * Nt.row(f).dot(bc - X.row(F(f, k)));
         }
-      }
-      for (Eigen::Index i = 0; i < X.rows(); ++i)
-        if (ring[i] > 0) X.row(i) += D.row(i) / ring[i];
-      res.energy.push_back(orthogonality_energy(X, F, Nt, s));
+      });
+      for_chunks(nt, V.rows(), [&](Eigen::Index b, Eigen::Index e) {
+        for (Eigen::Index i = b; i < e; ++i) {
+          if (!(ring[i] > 0)) continue;
+          Eigen::RowVector3d d = Eigen::RowVector3d::Zero();
+          for (int q = corners.start[i]; q < corners.start[i + 1]; ++q) d += step[corners.corner[q]] * Nt.row(corners.corner[q] / 3);
+          X.row(i) += d / ring[i];
+        }
+      });
+      res.energy.push_back(orthogonality_energy(X, F, Nt, s, nt));
       res.iterations = it + 1;
     }
   }
