@@ -143,6 +143,24 @@ TEST(PointMeshDistance, BothWaysEqualsTwoOneWayCalls) {
   EXPECT_THROW(squared_distances_both_ways(a.V, MatrixX3iR(0, 3), b.V, b.F), std::invalid_argument);
 }
 
+// The diff's normal angles: a face turned by a known angle reads it, a zero-area face on either
+// side is left out (so the result is shorter than F).
+TEST(MeshMetrics, FaceNormalAnglesLeaveOutDegenerateFaces) {
+  MatrixXdR V(5, 3), W(5, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 2, 0, 0;
+  W = V;
+  const double a = 0.3;
+  W(3, 2) = std::tan(a);  // vertex 3 lifted: face (1, 3, 2) tilts about the edge (1, 2)
+  MatrixX3iR F(3, 3);
+  F << 0, 1, 2, 1, 3, 2, 0, 1, 4;  // the last face is a segment (zero area) in both
+  const Eigen::VectorXd ang = face_normal_angles_deg(V, W, F);
+  ASSERT_EQ(ang.size(), 2);
+  EXPECT_EQ(ang[0], 0.0);
+  // Face (1, 3, 2) tilts about its edge (1, 2), at distance 1/sqrt(2) from vertex 3.
+  EXPECT_NEAR(ang[1], std::atan(std::tan(a) * std::sqrt(2.0)) * 180.0 / M_PI, 1e-12);
+  EXPECT_THROW(face_normal_angles_deg(V.topRows(4), W, F), std::invalid_argument);
+}
+
 // The diff's topology counts on meshes whose answers are known by hand.
 TEST(TopologyCounts, KnownMeshes) {
   MatrixX3iR tetra(4, 3);
