@@ -320,6 +320,7 @@ NormalFilterResult alm_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F,
                                         bool dynamic_weights, const AlmModel& model, Progress* progress,
                                         const char* who) {
   opt.validate(who);
+  const ThreadScope scope(opt.threads);  // the operators' assembly too
   // Coordinates near 1e-160 or 1e200: an exact power-of-two rescaling (normals do not change).
   if (const int ex = coordinate_rescale_exponent(V)) {
     NormalFilterResult r = alm_normal_filtering(times_pow2(V, -ex), F, opt, dynamic_weights, model, progress, who);
@@ -342,7 +343,7 @@ NormalFilterResult alm_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F,
   const AlmProblem pb = model(p.op, scratch);
   NormalFilterResult res = run_alm(pb, p.Nin, opt.alpha, opt.r_p, dynamic_weights, opt.max_iterations, opt.eps,
                                    opt.cg_iterations, opt.cg_tolerance,
-                                   thread_count(opt.threads), progress, who);
+                                   scoped_threads(), progress, who);
   res.scale = p.h;
   return res;
 }

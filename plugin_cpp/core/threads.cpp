@@ -3,8 +3,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #if defined(__linux__)
 #include <dirent.h>
@@ -26,14 +28,40 @@ int system_running() {
   return got == 5 ? running : -1;
 }
 
-// Runnable tasks on the machine outside this process, or 0 when they cannot be read. This
-// process's own runnable threads (the caller, and the OpenMP workers of the last region, which
-// spin for a while before they sleep) are not "others": counted, they made a call right after
-// another run on one thread on an idle machine (meshfilters diff: 0.67 s against 0.49 s on two).
-int other_runnable() {
+// Runnable tasks on the machine outside this process now (0 when they cannot be read), and this
+// process's own runnable threads. Ours (the caller, and the OpenMP workers of the last region,
+// which spin for a while before they sleep) are not "others": counted, they made a call right
+// after another run on one thread on an idle machine (meshfilters diff: 0.67 s against 0.49 s
+// on two). They are read first: a worker that goes to sleep between the two reads was counted
+// by both, while read the other way round it was counted in /proc/loadavg but no longer as
+// ours (a spinning worker only ever goes from running to sleeping here).
+struct Look {
+  int others = 0, own = 1;
+};
+Look look() {
+  Look l;
+  l.own = std::max(1, own_running_threads());
   const int running = system_running();
-  if (running < 0) return 0;
-  return std::max(0, running - std::max(1, own_running_threads()));
+  l.others = running < 0 ? 0 : std::max(0, running - l.own);
+  return l;
+}
+
+// Right after a parallel region our OpenMP workers spin for a while (about 2 ms with libgomp's
+// defaults) and hold the processors: a kernel task that wakes meanwhile waits behind them,
+// runnable, and one look took it for another process, so a call made right after another ran
+// on one thread on an idle machine (rabbit TV: in half the calls). So while our own workers
+// are still running and something else is seen, look again every millisecond (5 ms at most)
+// and keep the least: a CPU-bound process is runnable at every look. Without spinning workers
+// (the first call, or every call under load, which ran on one thread) one look decides.
+int other_runnable() {
+  Look l = look();
+  int least = l.others;
+  for (int n = 0; n < 5 && least > 0 && l.own > 1; ++n) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    l = look();
+    least = std::min(least, l.others);
+  }
+  return least;
 }
 
 }  // namespace

@@ -8,7 +8,8 @@ namespace mf {
 
 /// `requested` if > 0. 0 (the default, "all") means the processors this process may run on
 /// that no runnable task of another process occupies now (/proc/loadavg less this process's
-/// runnable threads), at least 1 and at most
+/// runnable threads; looked at again for up to 5 ms while this process's own workers still spin
+/// after a region), at least 1 and at most
 /// omp_get_max_threads() (so a user's OMP_NUM_THREADS=1 is honoured, and a huge one is not
 /// taken literally). Results never depend on the count.
 int thread_count(int requested);

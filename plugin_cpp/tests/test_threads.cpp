@@ -3,6 +3,11 @@
 // region without a count). OpenMP keeps the threads of its pool alive after a region, so the
 // OS threads of the process (/proc/self/task) after the calls show the most any region used.
 #include <gtest/gtest.h>
+#include <chrono>
+#include <vector>
+#include <unistd.h>
+#include <sys/wait.h>
+#include <signal.h>
 
 #include <dirent.h>
 #include <omp.h>
@@ -105,3 +110,26 @@ TEST(Threads, OwnRunnableThreadsAreSeen) {
   busy.join();
   EXPECT_GE(seen, 2);
 }
+
+#if defined(__linux__)
+// Busy processes are load at every look: with as many CPU-bound child processes as processors,
+// the default is one thread (the repeated looks only forgive tasks that are runnable briefly).
+TEST(Threads, BusyProcessesAreLoad) {
+  const int procs = omp_get_num_procs();
+  std::vector<pid_t> kids;
+  for (int i = 0; i < procs; ++i) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      volatile unsigned long x = 0;
+      for (;;) x = x + 1;  // killed by the parent
+    }
+    kids.push_back(pid);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const int n = thread_count(0);
+  for (pid_t pid : kids) kill(pid, SIGKILL);
+  for (pid_t pid : kids) waitpid(pid, nullptr, 0);
+  EXPECT_EQ(n, 1);
+}
+#endif
