@@ -101,7 +101,10 @@ int thread_count(int requested) {
   return std::max(1, std::min(most, procs - other_runnable()));
 }
 
-ThreadScope::ThreadScope(int requested) : previous_(scoped) { scoped = thread_count(requested); }
+// Inside another scope, 0 keeps the count that scope chose for the call (a filter's inner
+// stages do not look at the machine again, nor take a different count midway).
+ThreadScope::ThreadScope(int requested)
+    : previous_(scoped) { scoped = requested == 0 && scoped > 0 ? scoped : thread_count(requested); }
 ThreadScope::~ThreadScope() { scoped = previous_; }
 
 int scoped_threads() { return scoped > 0 ? scoped : thread_count(0); }

@@ -18,7 +18,8 @@ int thread_count(int requested);
 /// the caller is one); 0 where /proc is missing.
 int own_running_threads();
 
-/// While alive, scoped_threads() on the calling thread returns thread_count(requested): the
+/// While alive, scoped_threads() on the calling thread returns thread_count(requested) (inside
+/// another scope, requested = 0 keeps that scope's count): the
 /// helpers that take no `threads` of their own (graph builds, orderings, max-flow set-up,
 /// distances) use the count of the filter that calls them.
 class ThreadScope {

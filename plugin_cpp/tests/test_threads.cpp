@@ -91,6 +91,10 @@ TEST(Threads, DefaultIsAtMostTheProcessors) {
       EXPECT_EQ(scoped_threads(), 1);
     }
     EXPECT_EQ(scoped_threads(), 2);
+    {
+      const ThreadScope inner(0);  // a filter's inner stage keeps the call's count
+      EXPECT_EQ(scoped_threads(), 2);
+    }
   }
 }
 
