@@ -425,11 +425,13 @@ def _require(module: str, package: str):
 
 def _samples(m: Mesh) -> np.ndarray:
     """Vertices, then face centroids: the points whose distance to the other mesh counts (the
-    core's vertices_and_centroids computes the same values for two meshes)."""
+    core's definition, which squared_distances_both_ways uses too)."""
     if m.is_cloud:
         return m.V
-    V, F = m.V, m.F
-    return np.vstack([V, (V[F[:, 0]] + V[F[:, 1]] + V[F[:, 2]]) / 3])  # = V[F].mean(axis=1)
+    from . import _core
+
+    return _core.vertices_and_centroids(np.ascontiguousarray(m.V, dtype=np.float64),
+                                        np.ascontiguousarray(m.F, dtype=np.int32))
 
 
 def _distances(E: Mesh, A: Mesh, parallel: bool):

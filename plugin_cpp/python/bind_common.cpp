@@ -191,6 +191,15 @@ void bind_common(nb::module_& m) {
       nb::arg("VA"), nb::arg("FA"), nb::arg("VB"), nb::arg("FB"), nb::arg("threads") = 0,
       "(from A's vertices then face centroids to B's surface, from B's to A's): squared distances.");
   m.def(
+      "vertices_and_centroids",
+      [](Eigen::Ref<const mf::MatrixXdR> V, nb::DRef<const MatrixXiR> F) {
+        if (V.cols() != 3) throw std::invalid_argument("vertices must be #N by 3");
+        const mf::MatrixX3iR f = faces(F, "F");
+        nb::gil_scoped_release release;
+        return mf::vertices_and_centroids(V, f);
+      },
+      nb::arg("V"), nb::arg("F"), "The mesh diff's samples: the vertices, then the face centroids.");
+  m.def(
       "face_normal_angles_deg",
       [](Eigen::Ref<const mf::MatrixXdR> V, Eigen::Ref<const mf::MatrixXdR> Vref, nb::DRef<const MatrixXiR> F) {
         const mf::MatrixX3iR f = faces(F, "F");
