@@ -11,15 +11,15 @@ namespace mf {
 /// runnable threads; looked at again for up to 5 ms while this process's own workers still spin
 /// after a region), at least 1 and at most
 /// omp_get_max_threads() (so a user's OMP_NUM_THREADS=1 is honoured, and a huge one is not
-/// taken literally). Results never depend on the count.
+/// taken literally); inside a ThreadScope on this thread, 0 is that scope's count. Results never
+/// depend on the count.
 int thread_count(int requested);
 
 /// This process's threads that are running or runnable now (/proc/self/task/*/stat state R;
 /// the caller is one); 0 where /proc is missing.
 int own_running_threads();
 
-/// While alive, scoped_threads() on the calling thread returns thread_count(requested) (inside
-/// another scope, requested = 0 keeps that scope's count): the
+/// While alive, scoped_threads() on the calling thread returns thread_count(requested): the
 /// helpers that take no `threads` of their own (graph builds, orderings, max-flow set-up,
 /// distances) use the count of the filter that calls them.
 class ThreadScope {
