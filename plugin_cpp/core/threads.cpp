@@ -99,6 +99,7 @@ int thread_count(int requested) {
   if (scoped > 0) return scoped;
   const int procs = std::max(1, omp_get_num_procs());
   const int most = std::max(1, std::min(omp_get_max_threads(), procs));
+  if (most == 1) return 1;  // OMP_NUM_THREADS=1 or one processor: nothing to look at
   // Only the processors nothing else is running on: a region's barriers wait for its slowest
   // thread, and a thread sharing a core with a busy process is descheduled for whole time
   // slices (issue 13: 2-27x slower than one thread on a loaded 2-core machine). Results do not
