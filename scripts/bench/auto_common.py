@@ -57,6 +57,23 @@ def face_normals(V, F):
     return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
 
 
+def opposed_faces(V, F):
+    """Faces whose normal points against the area-weighted sum of their edge neighbours' normals:
+    folds of the surface itself, whatever the reference (some clean meshes of ../shared/data
+    have them, and a fold-free result then disagrees with the clean normals there)."""
+    c = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    e = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1).astype(np.int64)
+    key = e[:, 0] * len(V) + e[:, 1]
+    face = np.tile(np.arange(len(F)), 3)[np.argsort(key, kind="stable")]
+    key = np.sort(key, kind="stable")
+    same = key[1:] == key[:-1]  # consecutive faces on one edge (each pair of a non-manifold fan too)
+    a, b = face[:-1][same], face[1:][same]
+    around = np.zeros_like(c)
+    np.add.at(around, a, c[b])
+    np.add.at(around, b, c[a])
+    return (c * around).sum(1) < 0
+
+
 def angle_errors(V, Vc, F):
     """Per-face angle (degrees) between the normals of V and of the clean Vc."""
     a, b = face_normals(V, F), face_normals(Vc, F)

@@ -1,7 +1,7 @@
 """Every denoiser at its defaults (automatic parameters) on meshes nobody tuned it for, beside
 pymeshlab's Taubin and two-step smoothing at their defaults and at the best of a grid.
 
-    nice -n 5 python3 scripts/bench/bench_denoise_auto.py [--only peers|peer-defaults|ours|grid|pictures|table]
+    nice -n 5 python3 scripts/bench/bench_denoise_auto.py [--only peers|peer-defaults|ours|grid|pictures|table|recover]
                                                             [--cache FILE] [--cases SUBSTR,...]
                                                             [--methods high_order,laplacian]
 
@@ -26,7 +26,7 @@ import time
 import numpy as np
 
 import meshfilters as mf
-from auto_common import CAD, PAIRS, TUNING_PAIRS, TUNING_SYNTHETIC, mesh, synthetic
+from auto_common import CAD, PAIRS, TUNING_PAIRS, TUNING_SYNTHETIC, angle_errors, mesh, opposed_faces, synthetic
 
 OURS = ["high_order", "laplacian", "tv", "bilateral", "l0", "normals_only"]
 SYNTH_MESHES = ["block", "fandisk", "part-lp", "joint", "bunny-gmnf"]
@@ -70,9 +70,14 @@ def metrics(X, V, F, normals=None):
         cn /= np.linalg.norm(cn, axis=1, keepdims=True)
         a = np.arctan2(np.linalg.norm(np.cross(normals, cn), axis=1), (normals * cn).sum(1))
         return {"mean_angle": float(np.degrees(a).mean()), "msae": float((a ** 2).mean()), "ev2": None,
-                "foldovers": int((a > np.pi / 2).sum())}
+                "foldovers": int((a > np.pi / 2).sum()),
+                "foldovers_elsewhere": int(((a > np.pi / 2) & ~opposed_faces(V, F)).sum())}
     e = mf.denoising_error(X, F, V, F)
-    return {"mean_angle": e["mean_angle_deg"], "msae": e["msae"], "ev2": e["ev2_relative"], "foldovers": e["foldovers"]}
+    # Foldovers where the clean mesh itself is not folded (opposed_faces), and folds of the result
+    # itself (its faces against their neighbours), which a user sees without any reference.
+    elsewhere = int(((angle_errors(X, V, F) > 90) & ~opposed_faces(V, F)).sum())
+    return {"mean_angle": e["mean_angle_deg"], "msae": e["msae"], "ev2": e["ev2_relative"], "foldovers": e["foldovers"],
+            "foldovers_elsewhere": elsewhere, "self_folds": int(opposed_faces(X, F).sum())}
 
 
 def run_peer(kind, Vn, F, params):
@@ -147,10 +152,10 @@ def table(cache, allcases):
     lines = []
     w = lines.append
     w("| case | tuned | noise est. | noisy | " + " | ".join(OURS) + " | Taubin def. | two-step def. | Taubin best | "
-      "two-step best | w-HO best | w-HO folds |")
-    w("|---|---|---:|---:|" + "---:|" * (len(OURS) + 6))
+      "two-step best | w-HO best | w-HO folds | clean folded | w-HO folds elsewhere | w-HO self-folds |")
+    w("|---|---|---:|---:|" + "---:|" * (len(OURS) + 9))
     score = {"taubin default": [0, 0], "two-step default": [0, 0], "peer best 0.6/1.0": [0, 0], "who best 10%": [0, 0],
-             "folds 0": [0, 0]}
+             "folds 0": [0, 0], "folds 0 where the clean mesh is not folded": [0, 0]}
     # Cases each criterion can be judged on (the grids were not run everywhere).
     judged = {key: [0, 0] for key in score}
     for c in allcases:
@@ -166,7 +171,8 @@ def table(cache, allcases):
                         ("two-step default", who < p["two-step default"]["mean_angle"]),
                         ("peer best 0.6/1.0", peer_best is not None and who <= (0.6 if c["cad"] else 1.0) * peer_best),
                         ("who best 10%", best is not None and who <= 1.1 * best["mean_angle"]),
-                        ("folds 0", o["high_order"]["foldovers"] == 0)):
+                        ("folds 0", o["high_order"]["foldovers"] == 0),
+                        ("folds 0 where the clean mesh is not folded", o["high_order"].get("foldovers_elsewhere") == 0)):
             if key == "peer best 0.6/1.0" and peer_best is None or key == "who best 10%" and best is None:
                 continue
             score[key][k] += int(ok)
@@ -177,7 +183,8 @@ def table(cache, allcases):
           f"{fmt(r['noisy']['mean_angle'])} | " + " | ".join(cells) +
           f" | {fmt(p['taubin default']['mean_angle'])} | {fmt(p['two-step default']['mean_angle'])} | "
           f"{fmt(p.get('taubin best', {}).get('mean_angle'))} | {fmt(p.get('two-step best', {}).get('mean_angle'))} | "
-          f"{fmt(best['mean_angle']) if best else ''} | {o['high_order']['foldovers']} |")
+          f"{fmt(best['mean_angle']) if best else ''} | {o['high_order']['foldovers']} | {r.get('clean_folded', '')} | "
+          f"{o['high_order'].get('foldovers_elsewhere', '')} | {o['high_order'].get('self_folds', '')} |")
     n_done = [sum(1 for c in allcases if "ours" in cache.get(c["name"], {}) and "peers" in cache[c["name"]]
                   and c["tuned"] == t) for t in (False, True)]
     summary = ["", f"Cases done: {n_done[0]} held out, {n_done[1]} tuned on.", "",
@@ -216,16 +223,46 @@ def pictures(c, Vn, V, F, folder):
     return path
 
 
+def recover(doc, allcases):
+    """The stages that do not depend on the rule (peers, peer-defaults, grid) read back from the
+    tables of a committed docs/benchmarks_denoise_auto.md, for when their caches are gone (the peer
+    grids take hours): the peers' rows of the metrics table, w-HO's grid best of the case table."""
+    names = {c["name"] for c in allcases}
+    cache, cols = {}, None
+    for line in open(doc):
+        cells = [x.strip() for x in line.strip().strip("|").split("|")]
+        if cells[0] == "case":
+            cols = cells
+            continue
+        name = cells[0].replace(" (CAD)", "")
+        if cols is None or name not in names or len(cells) != len(cols):
+            continue
+        row = dict(zip(cols, cells))
+        if "w-HO best" in row and row["w-HO best"]:
+            cache.setdefault(name, {})["grid"] = {"high_order best": {"mean_angle": float(row["w-HO best"])}}
+        if row.get("method") in ("taubin default", "two-step default", "taubin best", "two-step best"):
+            params = dict(kv.split("=") for kv in row["chosen"].split(", ")) if row["chosen"] else {}
+            cache.setdefault(name, {}).setdefault("peers", {})[row["method"]] = {
+                "mean_angle": float(row["mean angle"]), "msae": float(row["MSAE e-3"]) * 1e-3,
+                "ev2": float(row["E_v,2 / h"]), "foldovers": int(row["foldovers"]),
+                "params": {k: float(v) if "." in v else int(v) for k, v in params.items()}}
+    return cache
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", default="all")
     ap.add_argument("--cache", default="/tmp/bench_denoise_auto.json")
     ap.add_argument("--cases", default="")
+    ap.add_argument("--doc", default="docs/benchmarks_denoise_auto.md", help="what --only recover reads")
     ap.add_argument("--pictures", default="docs/images")
     ap.add_argument("--methods", default=",".join(OURS), help="the stage `ours` for these denoisers only")
     a = ap.parse_args()
     select = [s for s in a.cases.split(",") if s]
     allcases = cases()
+    if a.only == "recover":  # --cache FILE gets what --doc DOC has of the rule-independent stages
+        save(recover(a.doc, allcases), a.cache)
+        return 0
     if a.only == "table":  # --cache A,B,...: the stages' caches merged
         cache = {}
         for path in a.cache.split(","):
@@ -240,6 +277,7 @@ def main():
         r = cache.setdefault(c["name"], {})
         Vn, V, F = load_case(c)
         r.setdefault("noisy", metrics(Vn, V, F))
+        r["clean_folded"] = int(opposed_faces(V, F).sum())
         t = time.perf_counter()
         if a.only in ("all", "peers") and "peers" not in r:
             r["peers"] = peers(c, Vn, V, F)
