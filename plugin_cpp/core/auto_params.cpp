@@ -25,8 +25,10 @@ double auto_level(const NoiseEstimate& e) { return impulsive(e) ? std::max(e.noi
 std::vector<AutoValue> auto_params(const std::string& filter, const NoiseEstimate& e) {
   const double level = auto_level(e);
   const bool strong = level >= 0.2;
-  // Dynamic weights exp(-|difference|^4) read strong or impulsive noise as features and keep it.
-  const double dynamic = (impulsive(e) || strong) ? 0.0 : 1.0;
+  // Dynamic weights exp(-|difference|^4) read impulsive noise and noise from 0.13 on as features
+  // and keep it (faces flipped by the noise stay flipped). 0.13: between fandisk's readings at
+  // 0.2 h (0.108, weights better) and 0.3 h (0.153, weights worse) in random directions.
+  const double dynamic = (impulsive(e) || level >= 0.13) ? 0.0 : 1.0;
   if (filter == "apply_coord_high_order_normal_denoising" || filter == "apply_normal_high_order_filtering")
     return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, {"dynamic_weights", dynamic}};
   if (filter == "apply_coord_laplacian_normal_denoising")  // smooths more per unit alpha: 0.9 / level

@@ -49,8 +49,10 @@ TEST(AutoParams, FidelityFallsWithTheLevel) {
     EXPECT_LE(a, 10.0);
     last = a;
   }
-  // Strong noise (0.2 and more): first-order regulariser, no dynamic weights.
-  EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("dynamic_weights"), 1.0);
+  // No dynamic weights from 0.13 on; strong noise (0.2 and more): first-order regulariser too.
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.129))).at("dynamic_weights"), 1.0);
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.13))).at("dynamic_weights"), 0.0);
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("dynamic_weights"), 0.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("r_p"), 3.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.2))).at("dynamic_weights"), 0.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.2))).at("r_p"), 1.0);
