@@ -73,6 +73,10 @@ std::vector<ParamSpec> update_params(const VertexUpdateOptions& d) {
        "are divided by the mean edge length). Smaller follows the filtered normals more closely."},
       {"vertex_iterations", "Vertex iterations", ParamType::Int, static_cast<double>(d.iterations),
        d.kIterations.min, d.kIterations.max, {}, "L-BFGS iterations (folding_free) or gradient-descent steps (orthogonality) at most."},
+      {"unfold_normals", "Unfold normals", ParamType::Bool, d.unfold ? 1.0 : 0.0, 0, 1, {},
+       "Before the vertex update, turn back the filtered normals that point against the area-weighted sum of "
+       "their neighbours' (faces the noise turned over and the filter kept), round by round. Off: the update "
+       "follows the filtered normals as they are."},
   };
 }
 
@@ -111,6 +115,7 @@ std::vector<OutputSpec> denoise_outputs(bool moves) {
        "faces of V whose normal is more than 90 degrees from the filtered normal they were moved towards (-1: no "
        "vertex update was run); compute_denoising_error's foldovers compares with the clean reference instead"},
       {"vertex_iterations", T::Int, R::Value, "iterations of the vertex update run (0: none)"},
+      {"normals_unfolded", T::Int, R::Value, "filtered normals turned back before the vertex update (unfold_normals)"},
       {"vertex_energy", T::FloatArray, R::Value, "energy of the vertex update, initial then per iteration"},
       {"seconds", T::Float, R::Value, "wall-clock time of the filter and the update"},
       {"seconds_filter", T::Float, R::Value, "wall-clock time of the normal filtering"},
@@ -125,6 +130,7 @@ FilterResult vertex_update_result(MatrixXdR&& V, VertexUpdateResult&& u) {
   out["V"] = std::move(V);
   out["flipped_vs_filtered"] = static_cast<long long>(u.foldovers);
   out["vertex_iterations"] = static_cast<long long>(u.iterations);
+  out["normals_unfolded"] = static_cast<long long>(u.unfolded);
   out["vertex_energy"] = std::move(u.energy);
   return out;
 }
@@ -467,6 +473,7 @@ VertexUpdateOptions vertex_update_options(const ParamValues& v, int threads) {
                                                               : VertexUpdateMethod::FoldingFree;
   o.eta = v.at("eta");
   o.iterations = static_cast<int>(v.at("vertex_iterations"));
+  o.unfold = v.at("unfold_normals") != 0;
   return o;
 }
 

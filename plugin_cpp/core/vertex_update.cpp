@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "normal_unfolding.h"
 #include "parallel_chunks.h"
+#include "vertex_corners.h"
 #include "threads.h"
 
 namespace mf {
@@ -38,21 +40,6 @@ inline bool face_term(const double* X, const MatrixX3iR& F, const Field3& N, con
   *term = s[f] * Nt.dot(n);
   return true;
 }
-
-// The corners (3 f + k) of each vertex v, in increasing face order: corner[start[v] ..
-// start[v + 1]). Sums gathered per vertex over them add in the order a sequential scatter over
-// the faces does, so a parallel gather gives the same bits.
-struct VertexCorners {
-  std::vector<int> start, corner;
-  VertexCorners(const MatrixX3iR& F, Eigen::Index nv) : start(static_cast<size_t>(nv) + 1, 0), corner(3 * static_cast<size_t>(F.rows())) {
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) ++start[F(f, k) + 1];
-    for (Eigen::Index v = 0; v < nv; ++v) start[v + 1] += start[v];
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) corner[fill[F(f, k)]++] = static_cast<int>(3 * f + k);
-  }
-};
 
 // Evaluator of (30) and its gradient on raw row-major #V by 3 arrays. The face terms are made in
 // parallel and the gradient gathered per vertex over its corners in increasing face order, the
@@ -314,6 +301,7 @@ VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, cons
   }
 
   VertexUpdateResult res;
+  if (opt.unfold) res.unfolded = unfold_normals(Nt, F, VertexCorners(F, V.rows()), s, kUnfoldRounds, thread_count(opt.threads));
   MatrixXdR X = Vin;
   if (opt.method == VertexUpdateMethod::FoldingFree) {
     // L-BFGS on the vertices the faces use only: isolated vertices would add zero entries to

@@ -31,6 +31,7 @@ struct VertexUpdateOptions {
   double eta = 0.1;       ///< fidelity of (30) (dimensionless); folding-free only
   int iterations = 100;   ///< L-BFGS iterations at most (folding-free) or descent steps (orthogonality)
   int threads = 0;        ///< OpenMP threads (either method), 0 = all; the result does not depend on it
+  bool unfold = true;     ///< first turn back target normals that fold the surface (normal_unfolding.h)
   static constexpr Range kEta{1e-9, 1e6}, kIterations{0, 1000000};  ///< valid ranges
   void validate() const;  ///< throws std::invalid_argument
 };
@@ -39,6 +40,7 @@ struct VertexUpdateResult {
   MatrixXdR V;                 ///< #V by 3: the updated vertices
   int iterations = 0;          ///< iterations run
   int foldovers = 0;           ///< faces whose normal turns by more than 90 degrees from the target
+  int unfolded = 0;            ///< target normals turned back by unfold_normals before the update
   std::vector<double> energy;  ///< (30) or (29) in normalised units: initial, then per iteration
 };
 

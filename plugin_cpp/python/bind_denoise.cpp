@@ -33,13 +33,14 @@ void bind_denoise(nb::module_& m) {
   m.def(
       "update_vertices",
       [](nb::DRef<const MatrixXdR> V, nb::DRef<const MatrixXiR> F, nb::DRef<const MatrixXdR> N, const std::string& method,
-         double eta, int iterations, nb::object progress) {
+         double eta, int iterations, bool unfold, nb::object progress) {
         mf::VertexUpdateOptions o;
         if (method == "folding_free") o.method = mf::VertexUpdateMethod::FoldingFree;
         else if (method == "orthogonality") o.method = mf::VertexUpdateMethod::Orthogonality;
         else throw std::invalid_argument("vertex update: method must be 'folding_free' or 'orthogonality', got '" + method + "'");
         o.eta = eta;
         o.iterations = iterations;
+        o.unfold = unfold;
         const MatrixXdR v = vertices(V);
         const mf::MatrixX3iR f = faces(F);
         if (N.cols() != 3) throw std::invalid_argument("N must be #F by 3");
@@ -52,9 +53,10 @@ void bind_denoise(nb::module_& m) {
       },
       nb::arg("V"), nb::arg("F"), nb::arg("N"), nb::arg("method") = "folding_free",
       nb::arg("eta") = mf::VertexUpdateOptions{}.eta, nb::arg("iterations") = mf::VertexUpdateOptions{}.iterations,
-      nb::arg("progress") = nb::none(),
+      nb::arg("unfold") = mf::VertexUpdateOptions{}.unfold, nb::arg("progress") = nb::none(),
       "Moves the vertices so that the face normals follow N (#F by 3): the folding-free update (30) "
-      "or the orthogonality update (29). Returns the vertex update's keys of the denoisers' result "
+      "or the orthogonality update (29), after turning back target normals that fold the surface when "
+      "unfold (normal_unfolding.h). Returns the vertex update's keys of the denoisers' result "
       "(mf::vertex_update_result).");
 }
 

@@ -1,0 +1,35 @@
+// Turning back target normals that fold the surface, before a vertex update follows them.
+//
+// A face normal that points more than about 105 degrees away from the area-weighted sum of the
+// normals around its three vertices is a fold of the normal field, not a feature: on an oriented
+// surface the faces around a face's corners are mostly on its own side, even on a thin blade's
+// crest or at a corner where three planes meet (there the other planes' normals add nothing
+// along it). Normal filters keep such faces where the noise turned them over (an l1 penalty and
+// the dynamic weights take the flip for an edge to preserve), and the folding-free update then
+// follows them faithfully. Each round replaces every such normal by that sum, from the previous
+// round's normals (so the result does not depend on the order or the thread count), until none
+// is left or `max_rounds` have run: a larger flipped group is eaten from its rim inwards.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "triangle_mesh.h"  // Field3
+#include "vertex_corners.h"
+
+namespace mf {
+
+/// A normal whose cosine with the sum around it is below this (about 104.5 degrees) is a fold.
+/// Chosen on the paper's Table 2 inputs and fandisk's synthetic noise (docs/denoising.md):
+/// 90 degrees made Table 2 worse (block, part-lp), 104.5 and 120 kept it or improved it, and
+/// 104.5 left fewer foldovers on fandisk.
+constexpr double kFoldCos = -0.25;
+/// Rounds of unfold_normals at most.
+constexpr int kUnfoldRounds = 20;
+
+/// Unfolds N (#F by 3, unit rows) in place, against the faces around each face's vertices
+/// (`around`, of F), weighted by `area` (#F). Returns the number of faces whose normal it
+/// replaced (each counted once).
+int unfold_normals(Field3& N, const MatrixX3iR& F, const VertexCorners& around, const Eigen::VectorXd& area,
+                   int max_rounds, int threads);
+
+}  // namespace mf
