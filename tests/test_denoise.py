@@ -146,6 +146,24 @@ def test_folding_free_update_restarts_when_its_line_search_fails():
     assert a["vertex_energy"][-1] < 1.5 * a["vertex_energy"][0]  # energies are negative: -2931 -> -4783
 
 
+def test_unfolding_turns_back_what_the_filter_kept_folded(meshes):
+    """At strong noise in random directions (0.7 h) the normal filter keeps small groups of faces
+    turned over and the folding-free update follows them. With unfold_normals (the default; not in
+    the paper) such target normals are turned back first: fandisk, seed 1, 77 -> 7 foldovers
+    against the clean normals. unfold_normals=False is the paper's two stages exactly."""
+    V, F = clean("fandisk", meshes)
+    Vn = mf.add_noise(V, F, noise=0.7, seed=1)
+    on = mf.denoise(Vn, F, threads=1)
+    off = mf.denoise(Vn, F, threads=1, unfold_normals=False)
+    assert on.normals_unfolded > 0 and off.normals_unfolded == 0
+    assert np.array_equal(on.normals, off.normals)  # the filter's own output is left as it is
+    folds_on = mf.denoising_error(on.V, F, V, F)["foldovers"]
+    folds_off = mf.denoising_error(off.V, F, V, F)["foldovers"]
+    assert folds_on <= 0.25 * folds_off, (folds_on, folds_off)
+    paper = _core.update_vertices(Vn, F.astype(np.int32), off.normals, "folding_free", unfold=False)
+    assert np.array_equal(paper["V"], off.V)
+
+
 # ----------------------------------------------------------------------------- determinism
 
 def test_thread_count_does_not_change_result(meshes):
