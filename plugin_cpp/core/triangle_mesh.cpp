@@ -35,15 +35,17 @@ bool is_degenerate_face(const MatrixXdR& V, const MatrixX3iR& F, Eigen::Index f)
 }
 
 MeshTopology mesh_topology(const MatrixXdR& V, const MatrixX3iR& F, const std::string& who,
-                           bool reject_degenerate) {
+                           bool reject_degenerate, const std::vector<int>* face_ids) {
   const std::string pre = who + ": ";
+  // Faces as the messages name them: the caller's numbering when F is a subset of its faces.
+  auto name = [face_ids](int f) { return std::to_string(face_ids ? (*face_ids)[static_cast<size_t>(f)] : f); };
   check_mesh_input(V, F, who);
   const int nv = static_cast<int>(V.rows()), nf = static_cast<int>(F.rows());
   for (int f = 0; f < nf; ++f) {
     if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 0) == F(f, 2))
-      throw std::invalid_argument(pre + "face " + std::to_string(f) + " repeats a vertex");
+      throw std::invalid_argument(pre + "face " + name(f) + " repeats a vertex");
     if (reject_degenerate && is_degenerate_face(V, F, f))
-      throw std::invalid_argument(pre + "face " + std::to_string(f) +
+      throw std::invalid_argument(pre + "face " + name(f) +
                                   " has zero area (degenerate triangle); remove degenerate faces first");
   }
 
@@ -86,11 +88,11 @@ MeshTopology mesh_topology(const MatrixXdR& V, const MatrixX3iR& F, const std::s
     if (j - i == 2) {
       const int f0 = half[i].face, k0 = half[i].local, f1 = half[i + 1].face, k1 = half[i + 1].local;
       if (t.face_edge_sign(f0, k0) == t.face_edge_sign(f1, k1))
-        throw std::invalid_argument(pre + "faces " + std::to_string(f0) + " and " + std::to_string(f1) +
+        throw std::invalid_argument(pre + "faces " + name(f0) + " and " + name(f1) +
                                     " run along their shared edge (" + std::to_string(a) + ", " + std::to_string(b) +
                                     ") in the same direction: orient the faces consistently first");
       if (f0 == f1)
-        throw std::invalid_argument(pre + "face " + std::to_string(f0) + " uses edge twice");
+        throw std::invalid_argument(pre + "face " + name(f0) + " uses edge twice");
       rec[3] = f1;
       t.face_neighbors(f0, k0) = f1;
       t.face_neighbors(f1, k1) = f0;

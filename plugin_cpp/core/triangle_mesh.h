@@ -46,9 +46,10 @@ struct MeshTopology {
 /// direction (inconsistent orientation), and zero-area faces (twice the area at most 1e-12 times
 /// the sum of the squared edge lengths, when `reject_degenerate`). Isolated vertices are allowed:
 /// every algorithm of the family leaves them where they are.
-/// `who` prefixes the messages (e.g. "high-order normal filtering").
+/// `who` prefixes the messages (e.g. "high-order normal filtering"); `face_ids`, when given,
+/// is how the messages number the faces (#F: the input face of each row of F).
 MeshTopology mesh_topology(const MatrixXdR& V, const MatrixX3iR& F, const std::string& who,
-                           bool reject_degenerate = true);
+                           bool reject_degenerate = true, const std::vector<int>* face_ids = nullptr);
 
 /// The checks of mesh_topology that no working mesh (working_mesh.h) can mend: vertices and
 /// faces present, V #V by 3 and finite, indices in range. Throws std::invalid_argument.

@@ -61,9 +61,11 @@ WorkingMesh working_mesh(const MatrixXdR& V, const MatrixX3iR& F, const std::str
   }
   w.identity = false;
   keep_faces(V, F, w.vertex_of, w);
+  bool checked = false;
   if (w.welded > 0) {
     try {
       mesh_topology(V, w.F, who);
+      checked = true;
     } catch (const std::invalid_argument&) {
       // Welding joined sheets that only touch: keep the vertices apart, leave out degenerate faces.
       std::iota(w.vertex_of.begin(), w.vertex_of.end(), 0);
@@ -73,6 +75,15 @@ WorkingMesh working_mesh(const MatrixXdR& V, const MatrixX3iR& F, const std::str
     }
   }
   require(w.F.rows() > 0, who + ": every face is degenerate (zero area or a repeated vertex); nothing to filter");
+  // What the filters will find wrong with the kept faces, said in the input's face numbers and
+  // with what was left out (a fan of three faces on an edge, one of zero area, leaves two faces
+  // that may run the same way).
+  if (!checked) try {
+      mesh_topology(V, w.F, who, true, &w.face_of);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(e.what()) + " (once the " + std::to_string(w.dropped) +
+                                  " degenerate face(s), of zero area or with a repeated vertex, were left out)");
+    }
   return w;
 }
 

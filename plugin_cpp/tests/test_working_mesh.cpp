@@ -127,3 +127,21 @@ TEST(WorkingMesh, NothingLeftIsRefused) {
     EXPECT_NE(std::string(e.what()).find("every face is degenerate"), std::string::npos) << e.what();
   }
 }
+
+TEST(WorkingMesh, WhatIsWrongWithTheKeptFacesIsSaidInTheInputsNumbers) {
+  // Three faces on the edge (0, 3), the middle one of zero area (vertex 1 lies on the edge): once
+  // it is left out, faces 0 and 2 run along the edge the same way. Found by the fuzz test, which
+  // got "faces 0 and 1" (the working mesh's numbers) and no word of the degenerate face.
+  MatrixXdR V(5, 3);
+  V << 0, 0, 0, 0.5, 0.5, 0, 1, 0, 0, 1, 1, 0, 0.9, -0.1, 1.1;
+  MatrixX3iR F(3, 3);
+  F << 0, 2, 3, 0, 3, 1, 3, 0, 4;
+  try {
+    denoise_high_order(V, F);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("faces 0 and 2 run along their shared edge (0, 3)"), std::string::npos) << m;
+    EXPECT_NE(m.find("1 degenerate face(s)"), std::string::npos) << m;
+  }
+}
