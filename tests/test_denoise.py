@@ -148,9 +148,9 @@ def test_folding_free_update_restarts_when_its_line_search_fails():
 
 def test_unfolding_turns_back_what_the_filter_kept_folded(meshes):
     """At strong noise in random directions (0.7 h) the normal filter keeps small groups of faces
-    turned over and the folding-free update follows them. With unfold_normals (the default; not in
-    the paper) such target normals are turned back first: fandisk, seed 1, 77 -> 7 foldovers
-    against the clean normals. unfold_normals=False is the paper's two stages exactly."""
+    turned over and the folding-free update follows them. With unfold_normals (automatic: on at
+    this noise; not in the paper) such target normals are turned back first: fandisk, seed 1,
+    77 -> 7 foldovers against the clean normals. unfold_normals=False is the paper's two stages."""
     V, F = clean("fandisk", meshes)
     Vn = mf.add_noise(V, F, noise=0.7, seed=1)
     on = mf.denoise(Vn, F, threads=1)

@@ -29,19 +29,28 @@ std::vector<AutoValue> auto_params(const std::string& filter, const NoiseEstimat
   // and keep it (faces flipped by the noise stay flipped). 0.13: between fandisk's readings at
   // 0.2 h (0.108, weights better) and 0.3 h (0.153, weights worse) in random directions.
   const double dynamic = (impulsive(e) || level >= 0.13) ? 0.0 : 1.0;
-  if (filter == "apply_coord_high_order_normal_denoising" || filter == "apply_normal_high_order_filtering")
+  // Unfolding the targets of the folding-free update (normal_unfolding.h) from the same level on:
+  // below it the noise turns few faces over (random directions 0.2 h: 0-0.4 % of the faces, 0.3 h:
+  // 0.3-1.6 %), and what looks folded in the filtered normals is the shape's own (thin parts of a
+  // scan: the Stanford dragon, reading 0.028, unfolded 408 targets and came out with 414 faces
+  // against their neighbours instead of 397).
+  const AutoValue unfold{"unfold_normals", level >= 0.13 ? 1.0 : 0.0};
+  if (filter == "apply_normal_high_order_filtering")
     return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, {"dynamic_weights", dynamic}};
+  if (filter == "apply_coord_high_order_normal_denoising")
+    return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, {"dynamic_weights", dynamic}, unfold};
   if (filter == "apply_coord_laplacian_normal_denoising")  // smooths more per unit alpha: 0.9 / level
-    return {{"alpha", std::clamp(0.9 / level, 1.0, 10.0)}};
-  if (filter == "apply_coord_tv_normal_denoising") return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}};
+    return {{"alpha", std::clamp(0.9 / level, 1.0, 10.0)}, unfold};
+  if (filter == "apply_coord_tv_normal_denoising")
+    return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, unfold};
   if (filter == "apply_coord_bilateral_normal_denoising") {
     const bool high = level >= 0.35;  // wider range kernel, fewer iterations (they fold faces)
-    return {{"sigma_r", high ? 0.6 : 0.35}, {"normal_iterations", high ? 5.0 : 20.0}};
+    return {{"sigma_r", high ? 0.6 : 0.35}, {"normal_iterations", high ? 5.0 : 20.0}, unfold};
   }
   // l0: lambda (units of h^2) weighs the count of non-flat edges against squared displacements,
   // so it grows with the noise variance: 2 level^2 (the paper's own automatic lambda, 0.02 x the
   // mean dihedral angle, was 1.5 to 4 times worse at 0.3).
-  if (filter == "apply_coord_l0_denoising") return {{"lambda", std::max(2 * level * level, 0.005)}};
+  if (filter == "apply_coord_l0_denoising") return {{"lambda", std::max(2 * level * level, 0.005)}, unfold};
   return {};
 }
 

@@ -301,7 +301,10 @@ VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, cons
   }
 
   VertexUpdateResult res;
-  if (opt.unfold) res.unfolded = unfold_normals(Nt, F, VertexCorners(F, V.rows()), s, kUnfoldRounds, thread_count(opt.threads));
+  // Folding-free only: the orthogonality update (29) cannot tell N from -N, so a flipped target
+  // is no fold for it, and replacing it by its neighbours' sum only blurs it (TV and bilateral,
+  // which use (29), lost up to 0.13 and 0.66 degrees on the benchmark cases when it did).
+  if (opt.unfold && opt.method == VertexUpdateMethod::FoldingFree) res.unfolded = unfold_normals(Nt, F, VertexCorners(F, V.rows()), s, kUnfoldRounds, thread_count(opt.threads));
   MatrixXdR X = Vin;
   if (opt.method == VertexUpdateMethod::FoldingFree) {
     // L-BFGS on the vertices the faces use only: isolated vertices would add zero entries to

@@ -31,7 +31,7 @@ struct VertexUpdateOptions {
   double eta = 0.1;       ///< fidelity of (30) (dimensionless); folding-free only
   int iterations = 100;   ///< L-BFGS iterations at most (folding-free) or descent steps (orthogonality)
   int threads = 0;        ///< OpenMP threads (either method), 0 = all; the result does not depend on it
-  bool unfold = true;     ///< first turn back target normals that fold the surface (normal_unfolding.h)
+  bool unfold = false;    ///< folding-free: first turn back target normals that fold the surface (normal_unfolding.h)
   static constexpr Range kEta{1e-9, 1e6}, kIterations{0, 1000000};  ///< valid ranges
   void validate() const;  ///< throws std::invalid_argument
 };

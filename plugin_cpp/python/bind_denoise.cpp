@@ -55,8 +55,8 @@ void bind_denoise(nb::module_& m) {
       nb::arg("eta") = mf::VertexUpdateOptions{}.eta, nb::arg("iterations") = mf::VertexUpdateOptions{}.iterations,
       nb::arg("unfold") = mf::VertexUpdateOptions{}.unfold, nb::arg("progress") = nb::none(),
       "Moves the vertices so that the face normals follow N (#F by 3): the folding-free update (30) "
-      "or the orthogonality update (29), after turning back target normals that fold the surface when "
-      "unfold (normal_unfolding.h). Returns the vertex update's keys of the denoisers' result "
+      "or the orthogonality update (29); the folding-free one first turns back target normals that fold "
+      "the surface when unfold (normal_unfolding.h). Returns the vertex update's keys of the denoisers' result "
       "(mf::vertex_update_result).");
 }
 

@@ -33,8 +33,10 @@ TEST(AutoParams, OldDefaultsAtThePapersNoise) {
   EXPECT_EQ(who.at("alpha"), 10.0);
   EXPECT_EQ(who.at("r_p"), 3.0);
   EXPECT_EQ(who.at("dynamic_weights"), 1.0);
+  EXPECT_EQ(who.at("unfold_normals"), 0.0);
   const auto lap = as_map(auto_params("apply_coord_laplacian_normal_denoising", e));
   EXPECT_EQ(lap.at("alpha"), 10.0);
+  EXPECT_EQ(lap.at("unfold_normals"), 0.0);
   const auto bil = as_map(auto_params("apply_coord_bilateral_normal_denoising", e));
   EXPECT_EQ(bil.at("sigma_r"), 0.35);
   EXPECT_EQ(bil.at("normal_iterations"), 20.0);
@@ -52,6 +54,10 @@ TEST(AutoParams, FidelityFallsWithTheLevel) {
   // No dynamic weights from 0.13 on; strong noise (0.2 and more): first-order regulariser too.
   EXPECT_EQ(as_map(auto_params(kWho, level(0.129))).at("dynamic_weights"), 1.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.13))).at("dynamic_weights"), 0.0);
+  // Unfolding the update's targets from the same level on.
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.129))).at("unfold_normals"), 0.0);
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.13))).at("unfold_normals"), 1.0);
+  EXPECT_EQ(as_map(auto_params("apply_normal_high_order_filtering", level(0.3))).count("unfold_normals"), 0u);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("dynamic_weights"), 0.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("r_p"), 3.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.2))).at("dynamic_weights"), 0.0);

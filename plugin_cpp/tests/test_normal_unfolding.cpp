@@ -68,7 +68,9 @@ TEST(NormalUnfolding, VertexUpdateNoLongerFollowsFlippedTargets) {
   VertexUpdateOptions paper;
   paper.unfold = false;
   const VertexUpdateResult as_asked = update_vertices(m.V, m.F, N, paper);
-  const VertexUpdateResult unfolded = update_vertices(m.V, m.F, N);
+  VertexUpdateOptions unfolding;
+  unfolding.unfold = true;
+  const VertexUpdateResult unfolded = update_vertices(m.V, m.F, N, unfolding);
   EXPECT_GT(count_foldovers(as_asked.V, m.F, clean), 0);
   EXPECT_EQ(count_foldovers(unfolded.V, m.F, clean), 0);
   EXPECT_EQ(unfolded.unfolded, static_cast<int>((N.rows() + 36) / 37));
