@@ -12,8 +12,8 @@
 
 #include "normal_unfolding.h"
 #include "parallel_chunks.h"
-#include "vertex_corners.h"
 #include "threads.h"
+#include "vertex_corners.h"
 
 namespace mf {
 namespace {
