@@ -112,8 +112,8 @@ std::vector<OutputSpec> denoise_outputs(bool moves) {
       {"change", T::FloatArray, R::Value, "|N^k - N^(k-1)| / |N^k| per iteration"},
       {"scale", T::Float, R::Value, "the mean edge length the coordinates were divided by"},
       {"flipped_vs_filtered", T::Int, R::Value,
-       "faces of V whose normal is more than 90 degrees from the filtered normal they were moved towards (-1: no "
-       "vertex update was run); compute_denoising_error's foldovers compares with the clean reference instead"},
+       "faces of V whose normal is more than 90 degrees from the filtered normal they were moved towards (after "
+       "unfold_normals, if it ran; -1: no vertex update was run); compute_denoising_error's foldovers compares with the clean reference instead"},
       {"vertex_iterations", T::Int, R::Value, "iterations of the vertex update run (0: none)"},
       {"normals_unfolded", T::Int, R::Value, "filtered normals turned back before the vertex update (unfold_normals)"},
       {"vertex_energy", T::FloatArray, R::Value, "energy of the vertex update, initial then per iteration"},
