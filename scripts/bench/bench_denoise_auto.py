@@ -26,7 +26,8 @@ import time
 import numpy as np
 
 import meshfilters as mf
-from auto_common import CAD, PAIRS, TUNING_PAIRS, TUNING_SYNTHETIC, angle_errors, mesh, opposed_faces, synthetic
+from auto_common import (CAD, PAIRS, TUNING_PAIRS, TUNING_SYNTHETIC, angle_errors, face_normals, mesh, opposed_faces,
+                         synthetic)
 
 OURS = ["high_order", "laplacian", "tv", "bilateral", "l0", "normals_only"]
 SYNTH_MESHES = ["block", "fandisk", "part-lp", "joint", "bunny-gmnf"]
@@ -64,18 +65,27 @@ def load_case(c):
     return Vn, V, F
 
 
+_clean_folds_of: dict = {}
+
+
+def clean_folds(V, F):
+    """opposed_faces of the clean mesh, made once per case (metrics runs a few dozen times on it)."""
+    if _clean_folds_of.get("V") is not V:
+        _clean_folds_of.update(V=V, mask=opposed_faces(V, F))
+    return _clean_folds_of["mask"]
+
+
 def metrics(X, V, F, normals=None):
     if normals is not None:  # normals_only: the filtered normals against the clean ones
-        cn = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
-        cn /= np.linalg.norm(cn, axis=1, keepdims=True)
+        cn = face_normals(V, F)
         a = np.arctan2(np.linalg.norm(np.cross(normals, cn), axis=1), (normals * cn).sum(1))
         return {"mean_angle": float(np.degrees(a).mean()), "msae": float((a ** 2).mean()), "ev2": None,
                 "foldovers": int((a > np.pi / 2).sum()),
-                "foldovers_elsewhere": int(((a > np.pi / 2) & ~opposed_faces(V, F)).sum())}
+                "foldovers_elsewhere": int(((a > np.pi / 2) & ~clean_folds(V, F)).sum())}
     e = mf.denoising_error(X, F, V, F)
     # Foldovers where the clean mesh itself is not folded (opposed_faces), and folds of the result
     # itself (its faces against their neighbours), which a user sees without any reference.
-    elsewhere = int(((angle_errors(X, V, F) > 90) & ~opposed_faces(V, F)).sum())
+    elsewhere = int(((angle_errors(X, V, F) > 90) & ~clean_folds(V, F)).sum())
     return {"mean_angle": e["mean_angle_deg"], "msae": e["msae"], "ev2": e["ev2_relative"], "foldovers": e["foldovers"],
             "foldovers_elsewhere": elsewhere, "self_folds": int(opposed_faces(X, F).sum())}
 
@@ -277,7 +287,7 @@ def main():
         r = cache.setdefault(c["name"], {})
         Vn, V, F = load_case(c)
         r.setdefault("noisy", metrics(Vn, V, F))
-        r["clean_folded"] = int(opposed_faces(V, F).sum())
+        r["clean_folded"] = int(clean_folds(V, F).sum())
         t = time.perf_counter()
         if a.only in ("all", "peers") and "peers" not in r:
             r["peers"] = peers(c, Vn, V, F)
