@@ -1,8 +1,8 @@
 // Turning back target normals that fold the surface, before a vertex update follows them.
 //
-// A face normal that points more than about 105 degrees away from the area-weighted sum of the
-// normals around its three vertices is a fold of the normal field, not a feature: on an oriented
-// surface the faces around a face's corners are mostly on its own side, even on a thin blade's
+// A face normal that points against the area-weighted sum of the normals around its three
+// vertices (more than 90 degrees from it) is a fold of the normal field, not a feature: on an
+// oriented surface the faces around a face's corners are mostly on its own side, even on a blade's
 // crest or at a corner where three planes meet (there the other planes' normals add nothing
 // along it). Normal filters keep such faces where the noise turned them over (an l1 penalty and
 // the dynamic weights take the flip for an edge to preserve), and the folding-free update then
@@ -18,11 +18,12 @@
 
 namespace mf {
 
-/// A normal whose cosine with the sum around it is below this (about 104.5 degrees) is a fold.
-/// Chosen on the paper's Table 2 inputs and fandisk's synthetic noise (docs/denoising.md):
-/// 90 degrees made Table 2 worse (block, part-lp), 104.5 and 120 kept it or improved it, and
-/// 104.5 left fewer foldovers on fandisk.
-constexpr double kFoldCos = -0.25;
+/// A normal whose cosine with the sum around it is below this (90 degrees) is a fold.
+/// 104.5 degrees (cosine -0.25) until rule revision 5: chosen when unfolding was measured always
+/// on, where 90 degrees made the paper's Table 2 worse (block, part-lp); the automatic rule runs
+/// it from the noise level 0.13 only, and there 90 degrees was better on the 44 benchmark cases
+/// (docs/denoising.md: 13 better, 4 worse, half the faces against their neighbours).
+constexpr double kFoldCos = 0.0;
 /// Rounds of unfold_normals at most.
 constexpr int kUnfoldRounds = 20;
 

@@ -74,8 +74,8 @@ std::vector<ParamSpec> update_params(const VertexUpdateOptions& d) {
       {"vertex_iterations", "Vertex iterations", ParamType::Int, static_cast<double>(d.iterations),
        d.kIterations.min, d.kIterations.max, {}, "L-BFGS iterations (folding_free) or gradient-descent steps (orthogonality) at most."},
       {"unfold_normals", "Unfold normals", ParamType::Bool, d.unfold ? 1.0 : 0.0, 0, 1, {},
-       "Before the folding-free update, turn back the filtered normals more than about 105 degrees from the "
-       "area-weighted sum of the normals around them (faces the noise turned over and the filter kept), round by "
+       "Before the folding-free update, turn back the filtered normals that point against (more than 90 degrees "
+       "from) the area-weighted sum of the normals around them (faces the noise turned over and the filter kept), round by "
        "round. Off: the update follows the filtered normals as they are. The orthogonality update does not use it."},
   };
 }
