@@ -57,17 +57,23 @@ def face_normals(V, F):
     return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
 
 
+def edge_face_pairs(F, nv):
+    """(a, b): the pairs of faces that share an edge (consecutive faces around an edge of a
+    non-manifold fan count as pairs); nv bounds the vertex ids."""
+    e = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1).astype(np.int64)
+    key = e[:, 0] * nv + e[:, 1]
+    face = np.tile(np.arange(len(F)), 3)[np.argsort(key, kind="stable")]
+    key = np.sort(key, kind="stable")
+    same = key[1:] == key[:-1]
+    return face[:-1][same], face[1:][same]
+
+
 def opposed_faces(V, F):
     """Faces whose normal points against the area-weighted sum of their edge neighbours' normals:
     folds of the surface itself, whatever the reference (some clean meshes of ../shared/data
     have them, and a fold-free result then disagrees with the clean normals there)."""
     c = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
-    e = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1).astype(np.int64)
-    key = e[:, 0] * len(V) + e[:, 1]
-    face = np.tile(np.arange(len(F)), 3)[np.argsort(key, kind="stable")]
-    key = np.sort(key, kind="stable")
-    same = key[1:] == key[:-1]  # consecutive faces on one edge (each pair of a non-manifold fan too)
-    a, b = face[:-1][same], face[1:][same]
+    a, b = edge_face_pairs(F, len(V))
     around = np.zeros_like(c)
     np.add.at(around, a, c[b])
     np.add.at(around, b, c[a])

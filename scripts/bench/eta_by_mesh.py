@@ -14,7 +14,7 @@ import argparse
 import numpy as np
 
 import meshfilters as mf
-from auto_common import mean_angle, synthetic
+from auto_common import edge_face_pairs, mean_angle, synthetic
 from bench_denoise_auto import cases, load_case
 from meshfilters import samples
 
@@ -22,12 +22,8 @@ ETAS = (0.1, 0.2, 0.3, 0.5)
 
 
 def bend_quartile(N, F):
-    e = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1).astype(np.int64)
-    key = e[:, 0] * (int(F.max()) + 1) + e[:, 1]
-    order = np.argsort(key, kind="stable")
-    face, key = np.tile(np.arange(len(F)), 3)[order], key[order]
-    same = key[1:] == key[:-1]
-    return float(np.percentile(np.linalg.norm(N[face[:-1][same]] - N[face[1:][same]], axis=1), 25))
+    a, b = edge_face_pairs(F, int(F.max()) + 1)
+    return float(np.percentile(np.linalg.norm(N[a] - N[b], axis=1), 25))
 
 
 def row(name, Vn, V, F, threads):
