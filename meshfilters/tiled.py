@@ -262,8 +262,11 @@ def _tile_graph(scratch, t, grid, k):
     xyz, gidx = _region(scratch, t)
     core = grid.core_of(xyz) == t
     # The graph of a tile is built once per bucketing (the scale or search pass, then pass 1 read
-    # it): it lives in the bucket folder, which a re-bucketing with a wider halo removes.
-    cached = Path(scratch, "bucket", "graph", f"{t}_{k}.npz")
+    # it): it lives in the bucket folder, which a re-bucketing with a wider halo removes. Its name
+    # says the halo too: a task of the failed narrower attempt that was still running when the
+    # folder was removed (cancel does not stop a running task) may write its graph afterwards, and
+    # the wider attempt must not read it (it once made results depend on the tasks' timing).
+    cached = Path(scratch, "bucket", "graph", f"{t}_{k}_{float(grid.halo)!r}.npz")
     if cached.exists():
         with np.load(cached) as a:
             return xyz, gidx, core, a["e"].astype(np.int64)

@@ -211,3 +211,23 @@ def test_cli_tiles_on_a_local_cluster(scene, tmp_path):
     bad = subprocess.run([sys.executable, "-P", "-m", "meshfilters.cli", "sparsify", str(scene), str(out), "--tiles", "4",
                           "--regularization", "l1"], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "--regularization" in bad.stderr
+
+
+def test_a_graph_cached_for_another_halo_is_not_read(scene, tmp_path):
+    """A task of a failed (too narrow) attempt can still be running when the retry removes the
+    bucket folder and write its tile graph afterwards: the retry, with a wider halo, must build
+    its own graph, not read that one."""
+    from dataclasses import replace
+
+    info = lidar.check_lidar(scene)
+    grid = tiled.plan_grid([info], tiled.parse_tiles("2x2"))
+    wide = replace(grid, halo=1.5 * grid.halo)
+    tiled.bucket_task(str(scene), 0, 0, N, wide, str(tmp_path), 0)
+    xyz, gidx, core, e = tiled._tile_graph(str(tmp_path), 0, wide, 10)
+    # What a straggler of the narrow attempt would leave behind: a graph under the narrow halo.
+    stale = tmp_path / "bucket" / "graph"
+    np.savez(stale / f"0_10_{float(grid.halo)!r}.npz", e=np.zeros((1, 2), np.int32))
+    np.savez(stale / "0_10.npz", e=np.zeros((1, 2), np.int32))  # the name before the halo was in it
+    again = tiled._tile_graph(str(tmp_path), 0, wide, 10)[3]
+    np.testing.assert_array_equal(again, e)
+    assert len(e) > len(xyz)  # a real kNN graph, not the stale single edge
