@@ -29,12 +29,13 @@ std::vector<AutoValue> auto_params(const std::string& filter, const NoiseEstimat
   // and keep it (faces flipped by the noise stay flipped). 0.13: between fandisk's readings at
   // 0.2 h (0.108, weights better) and 0.3 h (0.153, weights worse) in random directions.
   const double dynamic = (impulsive(e) || level >= 0.13) ? 0.0 : 1.0;
-  // Unfolding the targets of the folding-free update (normal_unfolding.h) from the same level on:
-  // below it the noise turns few faces over (random directions 0.2 h: 0-0.4 % of the faces, 0.3 h:
-  // 0.3-1.6 %), and what looks folded in the filtered normals is the shape's own (thin parts of a
-  // scan: the Stanford dragon, reading 0.028, unfolded 408 targets and came out with 414 faces
-  // against their neighbours instead of 397).
-  const AutoValue unfold{"unfold_normals", level >= 0.13 ? 1.0 : 0.0};
+  // Unfolding the targets of the folding-free update (normal_unfolding.h) from 0.1 on: between the
+  // paper's operating point (0.15 h in random directions reads 0.080-0.096, where Table 2 stays as
+  // it was) and 0.2 h (0.108-0.119 on four of the five benchmark meshes, joint 0.099), where it
+  // leaves fewer foldovers (revision 6). Not below: there what looks folded in the filtered normals
+  // is more and more the shape's own (thin parts of a scan: the Stanford dragon, reading 0.028,
+  // unfolded 408 targets and came out with 414 faces against their neighbours instead of 397).
+  const AutoValue unfold{"unfold_normals", level >= 0.1 ? 1.0 : 0.0};
   if (filter == "apply_normal_high_order_filtering")
     return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, {"dynamic_weights", dynamic}};
   if (filter == "apply_coord_high_order_normal_denoising")

@@ -21,8 +21,9 @@ namespace mf {
 /// A normal whose cosine with the sum around it is below this (90 degrees) is a fold.
 /// 104.5 degrees (cosine -0.25) until rule revision 5: chosen when unfolding was measured always
 /// on, where 90 degrees made the paper's Table 2 worse (block, part-lp); the automatic rule runs
-/// it from the noise level 0.13 only, and there 90 degrees was better on the 44 benchmark cases
-/// (docs/denoising.md: 13 better, 4 worse, half the faces against their neighbours).
+/// it only from a noise level of 0.13 (0.1 since revision 6), and there 90 degrees was better on
+/// the 44 benchmark cases (docs/denoising.md: 13 better, 4 worse, half the faces against their
+/// neighbours).
 constexpr double kFoldCos = 0.0;
 /// Rounds of unfold_normals at most.
 constexpr int kUnfoldRounds = 20;

@@ -54,9 +54,9 @@ TEST(AutoParams, FidelityFallsWithTheLevel) {
   // No dynamic weights from 0.13 on; strong noise (0.2 and more): first-order regulariser too.
   EXPECT_EQ(as_map(auto_params(kWho, level(0.129))).at("dynamic_weights"), 1.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.13))).at("dynamic_weights"), 0.0);
-  // Unfolding the update's targets from the same level on.
-  EXPECT_EQ(as_map(auto_params(kWho, level(0.129))).at("unfold_normals"), 0.0);
-  EXPECT_EQ(as_map(auto_params(kWho, level(0.13))).at("unfold_normals"), 1.0);
+  // Unfolding the update's targets from 0.1 on (the paper's operating point reads 0.080-0.096).
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.099))).at("unfold_normals"), 0.0);
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.1))).at("unfold_normals"), 1.0);
   EXPECT_EQ(as_map(auto_params("apply_normal_high_order_filtering", level(0.3))).count("unfold_normals"), 0u);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("dynamic_weights"), 0.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("r_p"), 3.0);
