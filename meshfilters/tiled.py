@@ -265,7 +265,8 @@ def _tile_graph(scratch, t, grid, k):
     # it): it lives in the bucket folder, which a re-bucketing with a wider halo removes. Its name
     # says the halo too: a task of the failed narrower attempt that was still running when the
     # folder was removed (cancel does not stop a running task) may write its graph afterwards, and
-    # the wider attempt must not read it (it once made results depend on the tasks' timing).
+    # the wider attempt must not read it (the likely cause of one run in which a reused scratch
+    # folder gave other representatives than a fresh one).
     cached = Path(scratch, "bucket", "graph", f"{t}_{k}_{float(grid.halo)!r}.npz")
     if cached.exists():
         with np.load(cached) as a:
