@@ -14,7 +14,8 @@ import argparse
 import json
 
 import meshfilters as mf
-from auto_common import face_normals, mean_angle, mesh, opposed_faces, synthetic
+from auto_common import mesh, synthetic
+from bench_denoise_auto import metrics
 
 MESHES = ["cad", "casting", "rocker-arm", "blade", "angel", "armadillo-26k", "rabbit"]
 NOISE = [("normal", 0.3), ("normal", 0.5), ("random", 0.2), ("random", 0.5)]
@@ -35,9 +36,8 @@ def main() -> int:
         for kind, level in NOISE:
             r = mf.denoise(synthetic(V, F, kind, level, 4), F, "high_order", threads=a.threads)
             key = f"{name} {kind} {level}"
-            res[key] = dict(L=r.noise_estimate, angle=mean_angle(r.V, V, F),
-                            folds=int(((face_normals(r.V, F) * face_normals(V, F)).sum(1) < 0).sum()),
-                            self=int(opposed_faces(r.V, F).sum()))
+            m = metrics(r.V, V, F)  # the benchmark's own measures
+            res[key] = dict(L=r.noise_estimate, angle=m["mean_angle"], folds=m["foldovers"], self=m["self_folds"])
             cells = [f"{res[key]['angle']:.2f}", str(res[key]["folds"]), str(res[key]["self"])]
             if key in old:
                 o = old[key]
