@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "threads.h"
+
 namespace mf {
 
 const std::vector<Filter>& filters() {
@@ -54,6 +56,9 @@ FilterResult run_filter(const Filter& f, const FilterInputs& in, const ParamValu
     if (p.type == ParamType::Mesh && in.meshes.find(p.name) == in.meshes.end())
       throw std::invalid_argument(f.spec.name + ": parameter '" + p.name + "': no mesh given");
   ParamValues values = resolve_params(f.spec, given, length_scale);
+  // The default count is looked up once for the whole call: the automatic parameters' noise
+  // estimate and the filter's stages then run on the same count, without reading /proc again.
+  const ThreadScope scope(in.threads);
   FilterResult chosen;
   if (f.resolve_automatic) f.resolve_automatic(in, values, chosen);
   for (const auto& p : f.spec.params) {

@@ -164,6 +164,7 @@ def main() -> int:
                     help="interleaved: more calls than --repeat until each kind has taken this long (at most 500)")
     ap.add_argument("--timeout", type=float, default=1800)
     ap.add_argument("--out", default="")
+    ap.add_argument("--json", default="", help="also write every call's seconds here")
     args = ap.parse_args()
     wanted = set(filter(None, args.filters.split(",")))
     rows = []
@@ -181,7 +182,8 @@ def main() -> int:
                     name = cloud if (method, flt) in CLOUD_FILTERS else mesh
                     for door in args.doors.split(","):
                         res = measure(door, name, method, flt, args)
-                        row = dict(state=state, name=name, method=method, door=door, res=res)
+                        row = dict(state=state, name=name, method=method, door=door, res=res,
+                                   paired=args.pairing == "interleaved")
                         rows.append(row)
                         print(format_row(row), flush=True)
             if load_procs:
@@ -194,6 +196,9 @@ def main() -> int:
     if args.out:
         with open(args.out, "w") as f:
             f.write(text)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f)
     return 0
 
 
@@ -206,14 +211,18 @@ def stats(r):
 def format_row(row) -> str:
     one, dflt = stats(row["res"][1]), stats(row["res"][0])
     if one is None or dflt is None:
-        return f"| {row['state']} | {row['name']} | {row['method']} | {row['door']} | | {row['res'][1]} | {row['res'][0]} | | |"
-    return (f"| {row['state']} | {row['name']} | {row['method']} | {row['door']} | {len(row['res'][1])} | "
-            f"{one[0]:.3f} / {one[1]:.3f} | {dflt[0]:.3f} / {dflt[1]:.3f} | {dflt[0] / one[0]:.2f} | {dflt[1] / one[1]:.2f} |")
+        return f"| {row['state']} | {row['name']} | {row['method']} | {row['door']} | | {row['res'][1]} | {row['res'][0]} | | | |"
+    a, b = row["res"][1], row["res"][0]
+    # interleaved: the k-th calls of both kinds ran side by side, so their ratio cancels the load's drift
+    pair = f"{statistics.median(y / x for x, y in zip(a, b)):.2f}" if row.get("paired") else ""
+    return (f"| {row['state']} | {row['name']} | {row['method']} | {row['door']} | {len(a)} | "
+            f"{one[0]:.3f} / {one[1]:.3f} | {dflt[0]:.3f} / {dflt[1]:.3f} | {dflt[0] / one[0]:.2f} | {dflt[1] / one[1]:.2f} "
+            f"| {pair} |")
 
 
 def report(rows, args) -> str:
     head = ("| state | input | filter | door | calls | 1 thread: median / worst s | default: median / worst s | "
-            "median ratio | worst ratio |\n|---|---|---|---|---:|---:|---:|---:|---:|\n")
+            "median ratio | worst ratio | median of pair ratios |\n|---|---|---|---|---:|---:|---:|---:|---:|---:|\n")
     pairing = ("interleaved in one process (1 thread = omp_set_num_threads(1))" if args.pairing == "interleaved"
                else "a process per configuration (1 thread = OMP_NUM_THREADS=1)")
     more = f", more until each kind took {args.min_seconds:g} s" if args.pairing == "interleaved" else ""
