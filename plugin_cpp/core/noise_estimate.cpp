@@ -97,7 +97,16 @@ NoiseEstimate estimate_noise(const MatrixXdR& V_in, const MatrixX3iR& F) {
       half.emplace_back(u * n + w, 1);
     }
   }
-  std::sort(half.begin(), half.end());
+  {
+    // Sorted: u * n + w orders as (u, w) does, so the linear edge-key order is the same order.
+    std::vector<uint64_t> keys(half.size());
+    for (size_t i = 0; i < half.size(); ++i)
+      keys[i] = static_cast<uint64_t>(half[i].first / n) << 32 | static_cast<uint64_t>(half[i].first % n);
+    const std::vector<uint32_t> order = order_by_edge_key(keys);
+    std::vector<std::pair<long long, int>> sorted(half.size());
+    for (size_t i = 0; i < half.size(); ++i) sorted[i] = half[order[i]];
+    half.swap(sorted);
+  }
   std::vector<int> k(static_cast<size_t>(n), 0);
   std::vector<char> excluded(static_cast<size_t>(n), 0);  // on a boundary or non-manifold edge
   Eigen::MatrixX3d sum = Eigen::MatrixX3d::Zero(n, 3);

@@ -58,14 +58,19 @@ MeshTopology mesh_topology(const MatrixXdR& V, const MatrixX3iR& F, const std::s
     int face, local;
   };
   std::vector<Half> half(static_cast<size_t>(nf) * 3);
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const uint64_t a = static_cast<uint32_t>(F(f, (k + 1) % 3)), b = static_cast<uint32_t>(F(f, (k + 2) % 3));
-      half[3 * f + k] = {std::min(a, b) << 32 | std::max(a, b), f, k};
-    }
-  std::sort(half.begin(), half.end(), [](const Half& x, const Half& y) {
-    return x.key != y.key ? x.key < y.key : (x.face != y.face ? x.face < y.face : x.local < y.local);
-  });
+  {
+    // In the order of (key, face, local): half 3 f + k is face f's edge k, so position order is
+    // (face, local) order.
+    std::vector<uint64_t> keys(half.size());
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const uint64_t a = static_cast<uint32_t>(F(f, (k + 1) % 3)), b = static_cast<uint32_t>(F(f, (k + 2) % 3));
+        keys[3 * static_cast<size_t>(f) + k] = std::min(a, b) << 32 | std::max(a, b);
+      }
+    const std::vector<uint32_t> order = order_by_edge_key(keys);
+    for (size_t i = 0; i < half.size(); ++i)
+      half[i] = {keys[order[i]], static_cast<int>(order[i] / 3), static_cast<int>(order[i] % 3)};
+  }
   t.face_edges.resize(nf, 3);
   t.face_edge_sign.resize(nf, 3);
   t.face_neighbors.setConstant(nf, 3, -1);
@@ -135,6 +140,33 @@ Eigen::VectorXd face_areas(const MatrixXdR& V, const MatrixX3iR& F) {
   return s;
 }
 
+std::vector<uint32_t> order_by_edge_key(const std::vector<uint64_t>& keys) {
+  uint64_t top = 0;
+  for (uint64_t k : keys) top = std::max(top, k >> 32);
+  std::vector<uint32_t> start(keys.empty() ? 1 : static_cast<size_t>(top) + 2, 0);
+  for (uint64_t k : keys) ++start[static_cast<size_t>(k >> 32) + 1];
+  for (size_t a = 1; a < start.size(); ++a) start[a] += start[a - 1];
+  std::vector<uint32_t> order(keys.size());
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < keys.size(); ++i) order[fill[static_cast<size_t>(keys[i] >> 32)]++] = static_cast<uint32_t>(i);
+  }
+  // Positions increase within a bucket (filled in order), so a stable sort by key is the order
+  // of (key, position); insertion for the usual few, stable_sort for a fan's apex.
+  const auto by_key = [&keys](uint32_t x, uint32_t y) { return keys[x] < keys[y]; };
+  for (size_t a = 0; a + 1 < start.size(); ++a) {
+    uint32_t* b = order.data() + start[a];
+    uint32_t* e = order.data() + start[a + 1];
+    if (e - b > 32) {
+      std::stable_sort(b, e, by_key);
+      continue;
+    }
+    for (uint32_t* i = b + 1; i < e; ++i)
+      for (uint32_t* j = i; j > b && by_key(j[0], j[-1]); --j) std::swap(j[0], j[-1]);
+  }
+  return order;
+}
+
 double mean_edge_length(const MatrixXdR& V, const MatrixX3iR& F) {
   std::vector<uint64_t> keys;
   keys.reserve(static_cast<size_t>(F.rows()) * 3);
@@ -143,14 +175,19 @@ double mean_edge_length(const MatrixXdR& V, const MatrixX3iR& F) {
       const uint64_t a = static_cast<uint32_t>(F(f, k)), b = static_cast<uint32_t>(F(f, (k + 1) % 3));
       if (a != b) keys.push_back(std::min(a, b) << 32 | std::max(a, b));
     }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  // The distinct keys in increasing order: the lengths are added in the same order as before.
   double sum = 0;
-  for (uint64_t k : keys) {
+  size_t distinct = 0;
+  uint64_t last = 0;
+  for (uint32_t i : order_by_edge_key(keys)) {
+    const uint64_t k = keys[i];
+    if (distinct > 0 && k == last) continue;
+    last = k;
+    ++distinct;
     const Eigen::Index a = static_cast<Eigen::Index>(k >> 32), b = static_cast<Eigen::Index>(k & 0xffffffffu);
     sum += (V.row(a) - V.row(b)).norm();
   }
-  return (keys.empty() || !(sum > 0)) ? 1.0 : sum / static_cast<double>(keys.size());
+  return (distinct == 0 || !(sum > 0)) ? 1.0 : sum / static_cast<double>(distinct);
 }
 
 int coordinate_rescale_exponent(const MatrixXdR& V) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,11 @@ bool is_degenerate_face(const MatrixXdR& V, const MatrixX3iR& F, Eigen::Index f)
 Field3 face_normals(const MatrixXdR& V, const MatrixX3iR& F);
 /// Face areas, #F.
 Eigen::VectorXd face_areas(const MatrixXdR& V, const MatrixX3iR& F);
+/// The positions 0 .. #keys - 1 in the order of (key, position): the order std::sort gives with
+/// that comparator, for keys `smaller vertex << 32 | larger vertex`. A counting sort on the
+/// high half, then each bucket (one vertex's edges, a few) by key: linear where std::sort on
+/// 3 #F half-edges was the largest serial step of a denoiser's set-up (rabbit: 5 % of bilateral).
+std::vector<uint32_t> order_by_edge_key(const std::vector<uint64_t>& keys);
 /// Mean length of the distinct undirected edges of F (1 if F has no edge of positive length).
 double mean_edge_length(const MatrixXdR& V, const MatrixX3iR& F);
 /// rescale_exponent (common.h) of the coordinates V: 0 unless they are near 1e-160 or 1e200.

@@ -2,6 +2,7 @@
 // multi-component meshes generated in code.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -183,4 +184,24 @@ TEST(MeshChecks, IsolatedVerticesAllowed) {
   EXPECT_NO_THROW(face_operators(V, m.F));
   const FaceOperators op = face_operators(V, m.F);
   EXPECT_EQ(op.topo.vertex_valence.back(), 0);
+}
+
+// The edge-key order of mesh_topology, mean_edge_length and the noise estimate is the order
+// std::sort gives by (key, position), for ordinary buckets and for a fan's apex (> 32 edges).
+TEST(MeshChecks, EdgeKeyOrderIsTheSortedOrder) {
+  std::mt19937 rng(7);
+  for (int nv : {1, 5, 200, 3000}) {
+    std::uniform_int_distribution<uint32_t> vert(0, static_cast<uint32_t>(nv - 1));
+    std::vector<uint64_t> keys;
+    for (int i = 0; i < 6 * nv; ++i) {
+      uint32_t a = vert(rng), b = vert(rng);
+      if (i % 3 == 0) a = 0;  // vertex 0 the apex of a fan
+      keys.push_back(static_cast<uint64_t>(std::min(a, b)) << 32 | std::max(a, b));
+    }
+    std::vector<uint32_t> want(keys.size());
+    for (size_t i = 0; i < want.size(); ++i) want[i] = static_cast<uint32_t>(i);
+    std::sort(want.begin(), want.end(), [&](uint32_t x, uint32_t y) { return keys[x] != keys[y] ? keys[x] < keys[y] : x < y; });
+    EXPECT_EQ(order_by_edge_key(keys), want) << nv << " vertices";
+  }
+  EXPECT_TRUE(order_by_edge_key({}).empty());
 }
