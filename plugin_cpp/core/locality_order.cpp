@@ -19,23 +19,44 @@ uint64_t spread3(uint64_t x) {
 }
 }  // namespace
 
-std::vector<int> locality_order(const Eigen::Ref<const MatrixXdR>& P) {
+std::vector<uint64_t> morton_codes(const Eigen::Ref<const MatrixXdR>& P) {
   const long long n = P.rows();
+  if (n == 0 || P.cols() == 0) return std::vector<uint64_t>(static_cast<size_t>(n), 0);  // no extent to take
   const int dims = static_cast<int>(std::min<Eigen::Index>(3, P.cols()));
   Eigen::RowVectorXd lo = P.leftCols(dims).colwise().minCoeff(), hi = P.leftCols(dims).colwise().maxCoeff();
   double extent = (hi - lo).maxCoeff();
   if (!(extent > 0)) extent = 1;
   const double q = static_cast<double>((1 << 21) - 1) / extent;
-  std::vector<std::pair<uint64_t, int>> key(n);
+  std::vector<uint64_t> code(n);
 #pragma omp parallel for schedule(static) num_threads(scoped_threads())
   for (long long i = 0; i < n; ++i) {
-    uint64_t code = 0;
-    for (int k = 0; k < dims; ++k) code |= spread3(static_cast<uint64_t>((P(i, k) - lo[k]) * q)) << k;
-    key[i] = {code, static_cast<int>(i)};
+    uint64_t c = 0;
+    for (int k = 0; k < dims; ++k) c |= spread3(static_cast<uint64_t>((P(i, k) - lo[k]) * q)) << k;
+    code[i] = c;
   }
-  std::sort(key.begin(), key.end());
-  std::vector<int> order(n);
-  for (long long i = 0; i < n; ++i) order[i] = key[i].second;
+  return code;
+}
+
+std::vector<int> locality_order(const Eigen::Ref<const MatrixXdR>& P) {
+  const long long n = P.rows();
+  const std::vector<uint64_t> code = morton_codes(P);
+  // The points by (code, index): a stable least-significant-digit radix sort of the indices, 11
+  // bits a pass over the 63 bits used (std::sort of the pairs was the octree's largest serial
+  // step, 8 % of the dragon cloud's samples). A pass whose digit is the same for all is skipped.
+  std::vector<int> order(n), next(n);
+  std::iota(order.begin(), order.end(), 0);
+  constexpr int kBits = 11;
+  for (int shift = 0; shift < 63; shift += kBits) {
+    std::vector<long long> start((size_t{1} << kBits) + 1, 0);
+    for (long long i = 0; i < n; ++i) ++start[((code[i] >> shift) & ((1u << kBits) - 1)) + 1];
+    if (n == 0 || *std::max_element(start.begin() + 1, start.end()) == n) continue;
+    for (size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
+    for (long long i = 0; i < n; ++i) {
+      const int p = order[i];
+      next[start[(code[p] >> shift) & ((1u << kBits) - 1)]++] = p;
+    }
+    order.swap(next);
+  }
   return order;
 }
 

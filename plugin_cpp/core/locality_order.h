@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "common.h"
@@ -13,6 +14,8 @@ namespace mf {
 /// coordinates (fewer if d < 3), ties broken by index. Graph algorithms run several times faster
 /// on data laid out this way, because their random accesses then hit the cache.
 std::vector<int> locality_order(const Eigen::Ref<const MatrixXdR>& P);
+/// The Z-order (Morton) code of each row of P that locality_order sorts by (21 bits a coordinate).
+std::vector<uint64_t> morton_codes(const Eigen::Ref<const MatrixXdR>& P);
 
 /// The graph with vertex order[i] renamed i (edge ids and weights kept).
 Graph permute_graph(const Graph& g, const std::vector<int>& order, Progress* progress = nullptr);

@@ -1,10 +1,12 @@
 // kNN graph invariants: symmetric, no self loops, no duplicates, guarded weights.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 
 #include "graph.h"
+#include "locality_order.h"
 
 using mf::MatrixXdR;
 
@@ -67,4 +69,22 @@ TEST(ConnectedComponents, TwoBlobs) {
   EXPECT_EQ(count, 2);
   for (int i = 0; i < 20; ++i) EXPECT_EQ(label[i], 0);
   for (int i = 20; i < 40; ++i) EXPECT_EQ(label[i], 1);
+}
+
+// The locality order (Morton codes, radix-sorted) is the order std::sort gives the (code, index)
+// pairs, with repeated points (equal codes) and in 1, 2 and 3 dimensions.
+TEST(LocalityOrder, IsTheSortedMortonOrder) {
+  for (int d : {1, 2, 3}) {
+    MatrixXdR P = random_points(5000, d, 11 + d);
+    for (int i = 0; i < 500; ++i) P.row(4999 - i) = P.row(i);  // repeated points
+    const std::vector<uint64_t> code = mf::morton_codes(P);
+    std::vector<std::pair<uint64_t, int>> key;
+    for (int i = 0; i < 5000; ++i) key.emplace_back(code[i], i);
+    std::sort(key.begin(), key.end());
+    std::vector<int> want;
+    for (const auto& k : key) want.push_back(k.second);
+    EXPECT_EQ(mf::locality_order(P), want) << d << " dimensions";
+    EXPECT_GT(std::set<uint64_t>(code.begin(), code.end()).size(), 4000u);  // the codes do tell points apart
+  }
+  EXPECT_TRUE(mf::locality_order(MatrixXdR(0, 3)).empty());
 }
