@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -53,15 +54,15 @@ double median(std::vector<double> x) {
 // Isolated spikes: a spike of height g at v_i gives r_i ~ g but only ~g/k at its neighbours,
 // while a sharp edge or a corner region raises its neighbours' residuals alike. So a residual
 // above max(4 sigma, 0.1 h) and above twice every ring neighbour's counts as a spike. `edges`
-// holds the sorted undirected edges (key a * n + b, repeated per face), `all` every vertex's
+// holds the sorted undirected edges (key a << 32 | b, repeated per face), `all` every vertex's
 // residual, `used` the vertices measured, s0 the robust sigma.
-double spike_fraction(const std::vector<std::pair<long long, int>>& edges, Eigen::Index n,
+double spike_fraction(const std::vector<uint64_t>& edges, Eigen::Index n,
                       const std::vector<double>& all, const std::vector<Eigen::Index>& used, double s0) {
   std::vector<double> ring_max(static_cast<size_t>(n), 0.0);
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
-    while (j < edges.size() && edges[j].first == edges[i].first) ++j;
-    const size_t a = static_cast<size_t>(edges[i].first / n), b = static_cast<size_t>(edges[i].first % n);
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    const size_t a = static_cast<size_t>(edges[i] >> 32), b = static_cast<size_t>(edges[i] & 0xffffffffu);
     ring_max[a] = std::max(ring_max[a], all[b]), ring_max[b] = std::max(ring_max[b], all[a]);
     i = j;
   }
@@ -82,8 +83,8 @@ NoiseEstimate estimate_noise(const MatrixXdR& V_in, const MatrixX3iR& F) {
   const MatrixXdR V = normalised_vertices(V_in, F, &h);  // unit mean edge: no over/underflow
   const Eigen::Index n = V.rows();
 
-  // Undirected edges (a < b) with their face counts; faces repeating a vertex are skipped.
-  std::vector<std::pair<long long, int>> half;  // key a * n + b, face count 1 per occurrence
+  // Undirected edges (a < b), once per face that uses them; faces repeating a vertex are skipped.
+  std::vector<uint64_t> half;  // key a << 32 | b, once per face using the edge
   half.reserve(static_cast<size_t>(3 * F.rows()));
   Eigen::MatrixX3d vn = Eigen::MatrixX3d::Zero(n, 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -94,16 +95,12 @@ NoiseEstimate estimate_noise(const MatrixXdR& V_in, const MatrixX3iR& F) {
     for (int k = 0; k < 3; ++k) {
       vn.row(F(f, k)) += cr;
       const long long u = std::min(F(f, k), F(f, (k + 1) % 3)), w = std::max(F(f, k), F(f, (k + 1) % 3));
-      half.emplace_back(u * n + w, 1);
+      half.push_back(static_cast<uint64_t>(u) << 32 | static_cast<uint64_t>(w));
     }
   }
   {
-    // Sorted: u * n + w orders as (u, w) does, so the linear edge-key order is the same order.
-    std::vector<uint64_t> keys(half.size());
-    for (size_t i = 0; i < half.size(); ++i)
-      keys[i] = static_cast<uint64_t>(half[i].first / n) << 32 | static_cast<uint64_t>(half[i].first % n);
-    const std::vector<uint32_t> order = order_by_edge_key(keys);
-    std::vector<std::pair<long long, int>> sorted(half.size());
+    const std::vector<uint32_t> order = order_by_edge_key(half);
+    std::vector<uint64_t> sorted(half.size());
     for (size_t i = 0; i < half.size(); ++i) sorted[i] = half[order[i]];
     half.swap(sorted);
   }
@@ -112,8 +109,8 @@ NoiseEstimate estimate_noise(const MatrixXdR& V_in, const MatrixX3iR& F) {
   Eigen::MatrixX3d sum = Eigen::MatrixX3d::Zero(n, 3);
   for (size_t i = 0; i < half.size();) {
     size_t j = i;
-    while (j < half.size() && half[j].first == half[i].first) ++j;
-    const Eigen::Index a = half[i].first / n, b = half[i].first % n;
+    while (j < half.size() && half[j] == half[i]) ++j;
+    const Eigen::Index a = static_cast<Eigen::Index>(half[i] >> 32), b = static_cast<Eigen::Index>(half[i] & 0xffffffffu);
     if (j - i != 2) excluded[static_cast<size_t>(a)] = excluded[static_cast<size_t>(b)] = 1;
     ++k[static_cast<size_t>(a)], ++k[static_cast<size_t>(b)];
     sum.row(a) += V.row(b), sum.row(b) += V.row(a);

@@ -57,7 +57,8 @@ FilterResult run_filter(const Filter& f, const FilterInputs& in, const ParamValu
       throw std::invalid_argument(f.spec.name + ": parameter '" + p.name + "': no mesh given");
   ParamValues values = resolve_params(f.spec, given, length_scale);
   // The default count is looked up once for the whole call: the automatic parameters' noise
-  // estimate and the filter's stages then run on the same count, without reading /proc again.
+  // estimate and the filter's stages (working mesh, orderings, distances: helpers without a
+  // `threads` of their own) then run on the same count, without reading /proc again.
   const ThreadScope scope(in.threads);
   FilterResult chosen;
   if (f.resolve_automatic) f.resolve_automatic(in, values, chosen);

@@ -12,7 +12,6 @@
 #include "memory_guard.h"
 #include "mesh_denoise.h"
 #include "mesh_metrics.h"
-#include "threads.h"
 #include "mesh_noise.h"
 #include "high_order_normal_filtering.h"
 #include "laplacian_normal_filtering.h"
@@ -170,7 +169,6 @@ using DenoiseFn = std::function<DenoiseResult(const MatrixXdR&, const MatrixX3iR
 std::function<FilterResult(const FilterInputs&, const ParamValues&)> denoiser(const char* name, bool factorises,
                                                                                DenoiseFn run) {
   return [name = std::string(name), factorises, run](const FilterInputs& in, const ParamValues& v) {
-    const ThreadScope scope(in.threads);  // the working mesh, orderings and distances too
     require_memory(denoise_memory_estimate(in.V().rows(), in.F().rows(), factorises), name, kSimplify);
     DenoiseResult r = on_rescaled(
         in.V(), [&](const MatrixXdR& V) { return run(V, in.F(), v, in.threads, in.progress); },
