@@ -293,11 +293,12 @@ struct Prepared {
   Field3 Nin;
 };
 
-Prepared prepare(const MatrixXdR& V, const MatrixX3iR& F, MeshTopology topo, Progress* progress) {
+Prepared prepare(const MatrixXdR& V, const MatrixX3iR& F, MeshTopology topo, unsigned operators,
+                 Progress* progress) {
   Prepared p;
   p.Vn = normalised_vertices(V, F, &p.h);
   if (progress) progress->report(0, "difference operators", true);
-  p.op = face_operators(p.Vn, F, std::move(topo));
+  p.op = face_operators(p.Vn, F, std::move(topo), operators);
   p.Nin = face_normals(p.Vn, F);
   return p;
 }
@@ -317,13 +318,14 @@ void AlmOptions::validate(const char* who) const {
 }
 
 NormalFilterResult alm_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F, const AlmOptions& opt,
-                                        bool dynamic_weights, const AlmModel& model, Progress* progress,
-                                        const char* who) {
+                                        bool dynamic_weights, unsigned operators, const AlmModel& model,
+                                        Progress* progress, const char* who) {
   opt.validate(who);
   const ThreadScope scope(opt.threads);  // the operators' assembly too
   // Coordinates near 1e-160 or 1e200: an exact power-of-two rescaling (normals do not change).
   if (const int ex = coordinate_rescale_exponent(V)) {
-    NormalFilterResult r = alm_normal_filtering(times_pow2(V, -ex), F, opt, dynamic_weights, model, progress, who);
+    NormalFilterResult r =
+        alm_normal_filtering(times_pow2(V, -ex), F, opt, dynamic_weights, operators, model, progress, who);
     r.scale = std::ldexp(r.scale, ex);
     return r;
   }
@@ -331,14 +333,14 @@ NormalFilterResult alm_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F,
   // back for the input's faces.
   const WorkingMesh w = working_mesh(V, F, who);
   if (!w.identity) {
-    NormalFilterResult r = alm_normal_filtering(V, w.F, opt, dynamic_weights, model, progress, who);
+    NormalFilterResult r = alm_normal_filtering(V, w.F, opt, dynamic_weights, operators, model, progress, who);
     r.normals = input_face_normals(w, F, r.normals);
     return r;
   }
   MeshTopology topo = mesh_topology(V, F, who);  // clear messages before any work
   require_memory(denoise_memory_estimate(V.rows(), F.rows(), false), who,
                  "simplify the mesh first (pymeshlab: meshing_decimation_quadric_edge_collapse)");
-  const Prepared p = prepare(V, F, std::move(topo), progress);
+  const Prepared p = prepare(V, F, std::move(topo), operators, progress);
   SparseMatrixR scratch;
   const AlmProblem pb = model(p.op, scratch);
   NormalFilterResult res = run_alm(pb, p.Nin, opt.alpha, opt.r_p, dynamic_weights, opt.max_iterations, opt.eps,

@@ -49,10 +49,11 @@ struct AlmProblem {
 using AlmModel = std::function<AlmProblem(const FaceOperators& op, SparseMatrixR& scratch)>;
 
 /// Checks the mesh (mesh_topology) and its memory, normalises it by its mean edge length, builds
-/// the model and runs Algorithm 1 from the input's face normals. `who` names the filter in
-/// messages and progress. Throws std::invalid_argument, Cancelled.
+/// the operators the model reads (`operators`, a FaceOperatorSet) and the model, and runs
+/// Algorithm 1 from the input's face normals. `who` names the filter in messages and progress.
+/// Throws std::invalid_argument, Cancelled.
 NormalFilterResult alm_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F, const AlmOptions& opt,
-                                        bool dynamic_weights, const AlmModel& model, Progress* progress,
-                                        const char* who);
+                                        bool dynamic_weights, unsigned operators, const AlmModel& model,
+                                        Progress* progress, const char* who);
 
 }  // namespace mf

@@ -57,13 +57,13 @@ void matrix_by_rows(SparseMatrixR& A, Eigen::Index rows, Eigen::Index cols, int 
 }
 }  // namespace
 
-FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F) {
-  return face_operators(V, F, mesh_topology(V, F, "face operators"));
+FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, unsigned which) {
+  return face_operators(V, F, mesh_topology(V, F, "face operators"), which);
 }
 
 // Long (about 90 lines): the paper's operators (5)-(18) in order, each a row rule that shares
 // the topology and the lengths computed at the top.
-FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopology topo) {
+FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopology topo, unsigned which) {
   FaceOperators op;
   op.topo = std::move(topo);
   const MeshTopology& t = op.topo;
@@ -89,7 +89,7 @@ FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopolo
   };
 
   // (5)-(6): gradient, one row per edge; boundary rows stay empty.
-  matrix_by_rows(op.grad, ne, nf, 2, [&](Eigen::Index e, auto&& add) {
+  if (which & kGrad) matrix_by_rows(op.grad, ne, nf, 2, [&](Eigen::Index e, auto&& add) {
     if (t.is_boundary_edge(static_cast<int>(e))) return;
     for (int s = 0; s < 2; ++s) {
       const int f = t.edge_faces(e, s);
@@ -98,7 +98,7 @@ FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopolo
   });
 
   // (8): (div q)_tau = -1/s_tau sum_{e < tau interior} q_e sgn(e,tau) len(e).
-  matrix_by_rows(op.div, nf, ne, 3, [&](Eigen::Index f, auto&& add) {
+  if (which & kDiv) matrix_by_rows(op.div, nf, ne, 3, [&](Eigen::Index f, auto&& add) {
     for (int k = 0; k < 3; ++k) {
       const int e = t.face_edges(f, k);
       if (!t.is_boundary_edge(e)) add(e, -t.face_edge_sign(f, k) * op.edge_length[e] / op.area[f]);
@@ -106,7 +106,7 @@ FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopolo
   });
 
   // (9)-(11) with (10): [[u]]_l = u_{tau+} + u_{tau-} - 2 u_tau on active lines, else 0.
-  matrix_by_rows(op.grad2, 3 * nf, nf, 3, [&](Eigen::Index l, auto&& add) {
+  if (which & kGrad2) matrix_by_rows(op.grad2, 3 * nf, nf, 3, [&](Eigen::Index l, auto&& add) {
     if (!op.line_active[l]) return;
     const Eigen::Index f = l / 3;
     const int j = static_cast<int>(l % 3);
@@ -119,7 +119,7 @@ FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopolo
   //                                   - 2 sum_{l in B1(tau), active} p_l len(l) ),
   // B2(tau): for each face tau' across an interior edge e of tau, the two lines of tau' at the
   // endpoints of e (those lines have e as e+ or e-, so tau is their tau+ or tau-).
-  matrix_by_rows(op.grad2_adjoint, nf, 3 * nf, 9, [&](Eigen::Index f, auto&& add) {
+  if (which & kGrad2Adjoint) matrix_by_rows(op.grad2_adjoint, nf, 3 * nf, 9, [&](Eigen::Index f, auto&& add) {
     for (int j = 0; j < 3; ++j) {
       const int l = static_cast<int>(3 * f + j);
       if (op.line_active[l]) add(l, -2.0 * op.line_length[l] / op.area[f]);
@@ -136,7 +136,7 @@ FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopolo
   });
 
   // (18): Delta u|_tau = -1/s_tau sum_{interior e = tau cap tau_i} (u_tau - u_tau_i) len(e).
-  matrix_by_rows(op.laplacian, nf, nf, 6, [&](Eigen::Index f, auto&& add) {
+  if (which & kLaplacian) matrix_by_rows(op.laplacian, nf, nf, 6, [&](Eigen::Index f, auto&& add) {
     for (int k = 0; k < 3; ++k) {
       const int g = t.face_neighbors(f, k);
       if (g < 0) continue;

@@ -33,18 +33,32 @@ struct FaceOperators {
   SparseMatrixR grad2;          ///< 3#F by #F: (9)-(11) with the Neumann rule (10)
   SparseMatrixR grad2_adjoint;  ///< #F by 3#F: (13), assembled from its own formula (not a transpose)
   SparseMatrixR laplacian;      ///< #F by #F: (18), equals div * grad
+  // The matrices not asked of face_operators() stay empty (0 by 0).
 
   int num_faces() const { return topo.num_faces; }
   int num_edges() const { return topo.num_edges; }
   int num_lines() const { return 3 * topo.num_faces; }
 };
 
-/// Builds all operators of Section 3 once for the mesh (V #V by 3, F #F by 3). Checks the mesh
-/// with mesh_topology() (throws std::invalid_argument on bad input; see triangle_mesh.h).
-/// Boundaries and several connected components are handled (components do not interact).
-FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F);
+/// Which matrices face_operators() builds (a bit set). A normal filter needs one or two of the
+/// five: the others would be a fifth of w-HO's peak memory on the dragon, unused.
+enum FaceOperatorSet : unsigned {
+  kGrad = 1,
+  kDiv = 2,
+  kGrad2 = 4,
+  kGrad2Adjoint = 8,
+  kLaplacian = 16,
+  kAllFaceOperators = 31,
+};
+
+/// Builds the operators of Section 3 once for the mesh (V #V by 3, F #F by 3): the areas and
+/// lengths always, the matrices in `which`. Checks the mesh with mesh_topology() (throws
+/// std::invalid_argument on bad input; see triangle_mesh.h). Boundaries and several connected
+/// components are handled (components do not interact).
+FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, unsigned which = kAllFaceOperators);
 /// The same from the mesh's topology, already built (and so checked) by mesh_topology(V, F, ...).
-FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopology topo);
+FaceOperators face_operators(const MatrixXdR& V, const MatrixX3iR& F, MeshTopology topo,
+                             unsigned which = kAllFaceOperators);
 
 /// Inner product (4) of two face fields (#F by c): sum_tau s_tau sum_c a(tau,c) b(tau,c).
 double inner_faces(const FaceOperators& op, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);

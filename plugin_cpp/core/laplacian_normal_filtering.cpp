@@ -22,7 +22,8 @@ NormalFilterResult laplacian_normal_filtering(const MatrixXdR& V, const MatrixX3
     U.setFromTriplets(t.begin(), t.end());
     return AlmProblem{&op.laplacian, op.area, &U, op.area};
   };
-  return alm_normal_filtering(V, F, opt, opt.dynamic_weights, model, progress, "l1-Laplacian normal filtering");
+  return alm_normal_filtering(V, F, opt, opt.dynamic_weights, kLaplacian, model, progress,
+                              "l1-Laplacian normal filtering");
 }
 
 }  // namespace mf

@@ -90,8 +90,10 @@ double octree_memory_estimate(long long points, int dims) {
 }
 
 double denoise_memory_estimate(long long vertices, long long faces, bool factorises) {
+  // The normal filters measured 475-964 bytes per face once each built only its own operators
+  // (w-HO the most; 1,114-1,268 before), l0's factorisations 882-915.
   const double f = static_cast<double>(faces), v = static_cast<double>(vertices);
-  return 1.5 * (f * (factorises ? 2600.0 : 1500.0) + 200.0 * v);
+  return 1.5 * (f * (factorises ? 2600.0 : 1100.0) + 200.0 * v);
 }
 
 }  // namespace mf

@@ -205,3 +205,32 @@ TEST(MeshChecks, EdgeKeyOrderIsTheSortedOrder) {
   }
   EXPECT_TRUE(order_by_edge_key({}).empty());
 }
+
+// A subset of the operators: the asked ones bit for bit those of the full set, the others empty.
+TEST(FaceOperators, SubsetBuildsOnlyWhatIsAsked) {
+  auto same = [](const SparseMatrixR& a, const SparseMatrixR& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() && a.nonZeros() == b.nonZeros() &&
+           std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.rows() + 1, b.outerIndexPtr()) &&
+           std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr()) &&
+           std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), b.valuePtr());
+  };
+  for (const auto& m : all_meshes()) {
+    const FaceOperators all = face_operators(m.V, m.F);
+    const std::pair<unsigned, const SparseMatrixR FaceOperators::*> ops[] = {
+        {kGrad, &FaceOperators::grad},
+        {kDiv, &FaceOperators::div},
+        {kGrad2, &FaceOperators::grad2},
+        {kGrad2Adjoint, &FaceOperators::grad2_adjoint},
+        {kLaplacian, &FaceOperators::laplacian}};
+    for (unsigned which : {unsigned{kGrad}, unsigned{kGrad2}, unsigned{kLaplacian}, unsigned{kDiv | kGrad2Adjoint}}) {
+      const FaceOperators sub = face_operators(m.V, m.F, which);
+      EXPECT_EQ(sub.area, all.area) << m.name;
+      EXPECT_EQ(sub.line_length, all.line_length) << m.name;
+      EXPECT_EQ(sub.line_active, all.line_active) << m.name;
+      for (const auto& [bit, field] : ops) {
+        if (which & bit) EXPECT_TRUE(same(sub.*field, all.*field)) << m.name << " operator " << bit;
+        else EXPECT_EQ((sub.*field).size(), 0) << m.name << " operator " << bit;
+      }
+    }
+  }
+}
