@@ -40,7 +40,8 @@ DenoiseResult two_stage(const MatrixXdR& V, const MatrixX3iR& F, const VertexUpd
   t0 = std::chrono::steady_clock::now();
   {
     Progress::Span span(progress, kFilterShare, 100);
-    r.update = update_vertices(V, F, r.filter.normals, update, progress);
+    // The filter has checked (V, F) with mesh_topology (more strictly: degenerate faces too).
+    r.update = update_vertices(V, F, r.filter.normals, update, progress, /*faces_checked=*/true);
   }
   r.seconds_update = since(t0);
   r.V = r.update.V;
@@ -66,7 +67,7 @@ DenoiseResult l0_stages(const MatrixXdR& V, const MatrixX3iR& F, const L0Denoise
     VertexUpdateOptions u = *folding_free;
     u.method = VertexUpdateMethod::FoldingFree;
     Progress::Span update_span(progress, kL0Share, 100);
-    r.update = update_vertices(V, F, r.filter.normals, u, progress);
+    r.update = update_vertices(V, F, r.filter.normals, u, progress, /*faces_checked=*/true);  // by l0_denoise
   } else {
     r.update.V = std::move(l0.V);
     r.update.foldovers = count_foldovers(r.update.V, F, r.filter.normals);

@@ -284,9 +284,9 @@ int count_foldovers(const MatrixXdR& V, const MatrixX3iR& F, const Field3& N_tar
 }
 
 VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, const Field3& N,
-                                   const VertexUpdateOptions& opt, Progress* progress) {
+                                   const VertexUpdateOptions& opt, Progress* progress, bool faces_checked) {
   opt.validate();
-  mesh_topology(V, F, "vertex update", /*reject_degenerate=*/false);
+  if (!faces_checked) mesh_topology(V, F, "vertex update", /*reject_degenerate=*/false);
   require(N.rows() == F.rows(), "vertex update: need one target normal per face (#F by 3)");
   require(N.allFinite(), "vertex update: the target normals contain NaN or infinite values");
   double h = 1;

@@ -46,8 +46,11 @@ struct VertexUpdateResult {
 
 /// Moves the vertices of (V #V by 3, F #F by 3) so that the face normals follow N (#F by 3, unit
 /// target normals). Throws std::invalid_argument on bad input, Cancelled on request.
+/// faces_checked: the caller has already put (V, F) through mesh_topology (the denoisers' filter
+/// stage does), so the connectivity is not checked again (a serial pass over the edges).
 VertexUpdateResult update_vertices(const MatrixXdR& V, const MatrixX3iR& F, const Field3& N,
-                                   const VertexUpdateOptions& opt = {}, Progress* progress = nullptr);
+                                   const VertexUpdateOptions& opt = {}, Progress* progress = nullptr,
+                                   bool faces_checked = false);
 
 /// Energy (30) at X (#V by 3) and, if grad != nullptr, its gradient (#V by 3).
 /// `s` (#F) are the fixed face areas, Vin the fidelity anchor.

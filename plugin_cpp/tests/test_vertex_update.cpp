@@ -91,3 +91,18 @@ TEST(VertexUpdate, BadInput) {
   o.iterations = -1;
   EXPECT_THROW(update_vertices(m.V, m.F, N, o), std::invalid_argument);
 }
+
+TEST(VertexUpdate, CheckedFacesSkipOnlyTheConnectivityCheck) {
+  // The denoisers pass faces_checked: the same result, bit for bit; without it, a face that
+  // repeats a vertex is still refused.
+  const auto clean = mf_test::irregular_sphere(3, 0.05);
+  const MatrixXdR noisy = add_gaussian_noise(clean.V, clean.F, {0.3, 7});
+  const Field3 N = face_normals(clean.V, clean.F);
+  const VertexUpdateResult checked = update_vertices(noisy, clean.F, N);
+  const VertexUpdateResult skipped = update_vertices(noisy, clean.F, N, {}, nullptr, /*faces_checked=*/true);
+  EXPECT_EQ(checked.iterations, skipped.iterations);
+  EXPECT_TRUE(checked.V.cwiseEqual(skipped.V).all());
+  MatrixX3iR bad = clean.F;
+  bad(0, 1) = bad(0, 0);
+  EXPECT_THROW(update_vertices(noisy, bad, N), std::invalid_argument);
+}
