@@ -24,11 +24,10 @@ import argparse
 import os
 import platform
 import sys
-import time
 
 import numpy as np
 
-from bench_denoise import load  # noqa: E402  (the benchmarks beside this one)
+from common import load, timed_best  # noqa: E402  (beside this script)
 
 MESHES = ("fandisk", "bunny-gmnf", "rabbit", "iron", "igea", "stanford-dragon")
 DENOISE = ("high_order", "normals_only", "laplacian", "tv", "bilateral", "l0")
@@ -36,15 +35,6 @@ L0_MAX_FACES = 300_000  # l0 factorises 40 times: the full dragon would take man
 CLOUD_SIZES = (54_000, 109_000, 218_000, 435_545)
 SPARSIFY = {"l0": {}, "l1": {"regularization": "l1", "alpha": 0.3}, "octree": None}
 ONE_CALL_ABOVE = 200_000  # elements above which one timed call is made (no repeat)
-
-
-def timed(fn, repeat):
-    best, out = float("inf"), None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t)
-    return best, out
 
 
 def denoise_rows(mf, args):
@@ -57,7 +47,7 @@ def denoise_rows(mf, args):
             if method == "l0" and len(F) > L0_MAX_FACES:
                 continue
             rep = 1 if len(F) > ONE_CALL_ABOVE else args.repeat
-            sec, r = timed(lambda: mf.denoise(Vn, F, method, threads=args.threads), rep)
+            sec, r = timed_best(lambda: mf.denoise(Vn, F, method, threads=args.threads), rep)
             its = r.iterations or 0
             rows.append({"method": method, "mesh": name, "faces": len(F), "seconds": sec, "filter": r.seconds_filter,
                          "update": r.seconds_update, "iterations": its, "vertex_iterations": r.vertex_iterations or 0})
@@ -76,9 +66,9 @@ def sparsify_rows(mf, args):
             params = SPARSIFY[method]
             rep = 1 if len(X) > ONE_CALL_ABOVE else args.repeat
             if params is None:
-                sec, r = timed(lambda: mf.octree(X, threads=args.threads), rep)
+                sec, r = timed_best(lambda: mf.octree(X, threads=args.threads), rep)
             else:
-                sec, r = timed(lambda: mf.sparsify(X, threads=args.threads, **params), rep)
+                sec, r = timed_best(lambda: mf.sparsify(X, threads=args.threads, **params), rep)
             rows.append({"method": method, "cloud": name, "points": len(X), "seconds": sec,
                          "iterations": getattr(r, "iterations", 0) or 0, "out": len(r.points)})
             print(f"  {method} {name}: {sec:.2f} s", file=sys.stderr, flush=True)

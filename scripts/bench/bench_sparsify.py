@@ -39,6 +39,8 @@ from pathlib import Path
 
 import numpy as np
 
+from common import timed_best  # noqa: E402  (beside this script)
+
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT.parent / "shared" / "data"
 TARGET_SECONDS = 2.0
@@ -216,17 +218,6 @@ def version_of(dist):
         return md.version(dist)
     except md.PackageNotFoundError:
         return "?"
-
-
-def timed_best(fn, repeat):
-    best, out = None, None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        r = fn()
-        dt = time.perf_counter() - t
-        if best is None or dt < best:
-            best, out = dt, r
-    return best, out
 
 
 def fmt(x, spec):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
@@ -30,6 +31,18 @@ def load(name: str, data_dir=None):
     """(V, F) of the data set `name` (F None for a cloud)."""
     folder = Path(data_dir) if data_dir else DATA
     return data_loader(folder).load(str(folder / f"{name}.ply.gz"))
+
+
+def timed_best(fn, repeat):
+    """(seconds, result) of the fastest of `repeat` calls of fn()."""
+    best, out = None, None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        r = fn()
+        dt = time.perf_counter() - t
+        if best is None or dt < best:
+            best, out = dt, r
+    return best, out
 
 
 def snapshot(prefix: str) -> Path:
