@@ -343,6 +343,9 @@ NormalFilterResult alm_normal_filtering(const MatrixXdR& V, const MatrixX3iR& F,
   const Prepared p = prepare(V, F, std::move(topo), operators, progress);
   SparseMatrixR scratch;
   const AlmProblem pb = model(p.op, scratch);
+  // `operators` and the model are declared side by side: an operator left out is a 0-by-0 matrix.
+  require(pb.B->cols() == F.rows() && pb.C->cols() == F.rows(),
+          std::string(who) + ": the model reads a difference operator its FaceOperatorSet does not build");
   NormalFilterResult res = run_alm(pb, p.Nin, opt.alpha, opt.r_p, dynamic_weights, opt.max_iterations, opt.eps,
                                    opt.cg_iterations, opt.cg_tolerance,
                                    scoped_threads(), progress, who);
