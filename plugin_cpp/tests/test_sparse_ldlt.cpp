@@ -1,9 +1,11 @@
-// SparseLDLT: the same solution as Eigen's SimplicialLDLT, refactorisation with new values,
+// SparseLDLT: the same solution and fill as Eigen's SimplicialLDLT (a 2-D grid, a 3-D grid with
+// wide separators, a dense matrix: supernodes of every width), refactorisation with new values,
 // a matrix that is not positive definite, and cancellation between columns.
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCholesky>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "sparse_ldlt.h"
@@ -37,6 +39,43 @@ Eigen::SparseMatrix<double> grid_system(int n, double w, unsigned seed) {
   return A;
 }
 
+/// I + w L on an n x n x n grid (6 neighbours): separators of n^2 columns, dense blocks in L.
+Eigen::SparseMatrix<double> cube_system(int n, double w, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [n](int i, int j, int k) { return (i * n + j) * n + k; };
+  for (int i = 0; i < n * n * n; ++i) t.emplace_back(i, i, 1.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (auto [di, dj, dk] : {std::tuple{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}) {
+          if (i + di >= n || j + dj >= n || k + dk >= n) continue;
+          const int a = id(i, j, k), b = id(i + di, j + dj, k + dk);
+          const double c = w * u(rng);
+          t.emplace_back(a, a, c);
+          t.emplace_back(b, b, c);
+          t.emplace_back(a, b, -c);
+          t.emplace_back(b, a, -c);
+        }
+  Eigen::SparseMatrix<double> A(n * n * n, n * n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
+}
+
+/// M M^T + n I for a random n x n M, stored sparse: one supernode.
+Eigen::SparseMatrix<double> dense_system(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd M(n, n);
+  for (Eigen::Index i = 0; i < M.size(); ++i) M.data()[i] = g(rng);
+  const Eigen::MatrixXd D = M * M.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+  Eigen::SparseMatrix<double> A = D.sparseView(0.0, 0.0);
+  A.makeCompressed();
+  return A;
+}
+
 Eigen::MatrixXd random_rhs(Eigen::Index rows, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g;
@@ -61,6 +100,23 @@ TEST(SparseLDLT, SolvesLikeEigensSimplicialLDLT) {
     EXPECT_LT((X - Xe).cwiseAbs().maxCoeff(), 1e-10 * Xe.cwiseAbs().maxCoeff()) << w;
     EXPECT_GT(ldlt.factor_nonzeros(), A.rows());  // a grid has fill
     EXPECT_LT(ldlt.factor_nonzeros(), 20 * A.nonZeros());  // AMD keeps it moderate
+  }
+}
+
+TEST(SparseLDLT, MatchesTheScalarFactorOnWideSupernodes) {
+  for (const Eigen::SparseMatrix<double>& A : {cube_system(12, 1.0, 11), dense_system(150, 12), grid_system(45, 10.0, 13)}) {
+    const Eigen::MatrixXd B = random_rhs(A.rows(), 14);
+    SparseLDLT ldlt;
+    ldlt.analyze(A);
+    ASSERT_TRUE(ldlt.factorize(A));
+    const Eigen::MatrixXd X = ldlt.solve(B);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> eigen(A);  // AMD too, without the postorder
+    const Eigen::MatrixXd Xe = eigen.solve(B);
+    EXPECT_LT((A * X - B).norm(), 1e-12 * B.norm() * A.rows());
+    EXPECT_LT((X - Xe).cwiseAbs().maxCoeff(), 1e-10 * Xe.cwiseAbs().maxCoeff());
+    // A postorder of the elimination tree keeps the fill: the same nonzeros as Eigen's L.
+    const Eigen::SparseMatrix<double> L = eigen.matrixL();
+    EXPECT_EQ(ldlt.factor_nonzeros(), L.nonZeros() - A.rows()) << A.rows();
   }
 }
 
