@@ -225,7 +225,7 @@ L0DenoiseResult l0_denoise(const MatrixXdR& V, const MatrixX3iR& F, const L0Deno
     for (Eigen::Index r = 0; r < m; ++r) nonzero += delta.row(r).isZero(0) ? 0 : 1;
     // p-step: (I + alpha R^T R + beta D^T D) p = p* + beta D^T delta.
     sys.fill(C, alpha, beta);
-    if (!ldlt.factorize(sys.A, progress))
+    if (!ldlt.factorize(sys.A, progress, nt))
       throw Error(std::string(kWho) + ": the factorisation of the position system failed (non-finite coefficients?)");
     rhs = P0;
     for (Eigen::Index r = 0; r < m; ++r)

@@ -5,12 +5,23 @@
 #include <Eigen/Cholesky>
 #include <Eigen/OrderingMethods>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace mf {
 
 namespace {
 constexpr int kColumnsPerTick = 16;  // a column costs at most a few ms (the dense tail of L)
+constexpr int kTasks = 8;            // subtrees of at most 1/kTasks of the work each
+constexpr int kChunkRows = 256;      // rows of a chunk of a large dense product or solve
+constexpr double kChunkFlops = 4e6;  // below: one chunk (a parallel loop would cost more)
+constexpr double kGroupFlops = 1e6;  // a supernode's updates in two groups from this work on
+
+// Chunks of kChunkRows rows of an m x k by k x n product (or solve): one unless it is large.
+int chunk_count(int m, int n, int k) {
+  if (m <= kChunkRows || static_cast<double>(m) * n * k < kChunkFlops) return 1;
+  return (m + kChunkRows - 1) / kChunkRows;
+}
 
 using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
@@ -227,73 +238,249 @@ void SparseLDLT::analyze(const Eigen::SparseMatrix<double>& A) {
   }
   for (int j = 0; j < n; ++j) factor_nonzeros_ += count[j];
   Lx_.assign(off_[ns], 0.0);
-  local_.assign(n, 0);
-  head_.assign(ns, -1);
-  next_.assign(ns, -1);
-  pos_.assign(ns, 0);
+
+  // Updates: the rows of d below it fall into its ancestors' columns in ascending runs, one per
+  // target; listed by target, sources ascending.
+  Up_.assign(ns + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int> at(Up_.begin(), Up_.end() - 1);
+    for (int d = 0; d < ns; ++d)
+      for (int b = Rp_[d]; b < Rp_[d + 1];) {
+        const int t = super_of_[Ri_[b]];
+        int e = b + 1;
+        while (e < Rp_[d + 1] && super_of_[Ri_[e]] == t) ++e;
+        if (pass == 0) {
+          ++Up_[t + 1];
+        } else {
+          Ud_[at[t]] = d;
+          Ur_[at[t]++] = {b - Rp_[d], e - Rp_[d]};
+        }
+        b = e;
+      }
+    if (pass == 0) {
+      for (int t = 0; t < ns; ++t) Up_[t + 1] += Up_[t];
+      Ud_.resize(Up_[ns]);
+      Ur_.resize(Up_[ns]);
+    }
+  }
+  // The two update groups of each large supernode: split at half its update work.
+  split_.resize(ns);
+  for (int t = 0; t < ns; ++t) {
+    auto flops = [&](int u) {
+      const int d = Ud_[u];
+      return static_cast<double>(Rp_[d + 1] - Rp_[d] - Ur_[u].first) * (Ur_[u].second - Ur_[u].first) *
+             (first_[d + 1] - first_[d]);
+    };
+    double total = 0;
+    for (int u = Up_[t]; u < Up_[t + 1]; ++u) total += flops(u);
+    split_[t] = Up_[t + 1];
+    if (total < kGroupFlops) continue;
+    double sum = 0;
+    for (int u = Up_[t]; u < Up_[t + 1] && sum < total / 2; ++u) {
+      sum += flops(u);
+      split_[t] = u + 1;
+    }
+    if (split_[t] == Up_[t + 1]) split_[t] = Up_[t + 1] - 1;  // one update with the half: it alone goes second
+  }
+  schedule(parent);
 }
 
-bool SparseLDLT::factorize(const Eigen::SparseMatrix<double>& A, Progress* progress) {
+// Splits the supernodal elimination tree: the subtree with the most work is cut at its root
+// (which goes to top_) until every subtree left holds at most 1/kTasks of the work; those are
+// the tasks, largest first. A function of the pattern alone.
+void SparseLDLT::schedule(const std::vector<int>& parent) {
+  const int ns = static_cast<int>(first_.size()) - 1;
+  std::vector<int> sparent(ns, -1), lo(ns);
+  std::vector<double> work(ns, 0.0);
+  std::vector<std::vector<int>> children(ns);
+  std::vector<int> roots;
+  for (int s = 0; s < ns; ++s) {
+    const double nc = first_[s + 1] - first_[s], nb = Rp_[s + 1] - Rp_[s];
+    work[s] += nc * (nc * nc / 3 + nc * nb + nb * nb);  // its Cholesky, solve, and the updates it gives
+    lo[s] = s;
+  }
+  for (int s = 0; s < ns; ++s) {
+    const int j = parent[first_[s + 1] - 1];
+    sparent[s] = j >= 0 ? super_of_[j] : -1;
+    if (sparent[s] >= 0) {
+      work[sparent[s]] += work[s];
+      lo[sparent[s]] = std::min(lo[sparent[s]], lo[s]);
+      children[sparent[s]].push_back(s);
+    } else {
+      roots.push_back(s);
+    }
+  }
+  double total = 0;
+  for (int r : roots) total += work[r];
+  auto less = [&](int a, int b) { return work[a] != work[b] ? work[a] < work[b] : a > b; };
+  std::vector<int> heap(roots);
+  std::make_heap(heap.begin(), heap.end(), less);
+  top_.clear();
+  while (!heap.empty() && work[heap.front()] > total / kTasks && !children[heap.front()].empty()) {
+    std::pop_heap(heap.begin(), heap.end(), less);
+    const int s = heap.back();
+    heap.pop_back();
+    top_.push_back(s);
+    for (int c : children[s]) {
+      heap.push_back(c);
+      std::push_heap(heap.begin(), heap.end(), less);
+    }
+  }
+  std::sort(heap.begin(), heap.end(), [&](int a, int b) { return less(b, a); });
+  tasks_.clear();
+  for (int s : heap) tasks_.emplace_back(lo[s], s);
+  std::sort(top_.begin(), top_.end());  // postorder: descendants first
+}
+
+// One factorisation's shared state.
+struct SparseLDLT::Run {
+  const double* ax;
+  Progress* progress;
+  std::atomic<long long> claimed{0};  // columns started, for the progress polls
+  long long polled = 0;               // columns polled for (the progress's owner thread only)
+  std::atomic<bool> stop{false};      // cancelled, or a pivot not positive
+  std::atomic<bool> failed{false};    // a pivot not positive
+};
+
+bool SparseLDLT::factorize(const Eigen::SparseMatrix<double>& A, Progress* progress, int threads) {
   const int n = n_;
   require(A.rows() == n && A.cols() == n && A.isCompressed() && A.nonZeros() == nnz_,
           "SparseLDLT: factorize() needs a matrix with the analysed pattern");
   const SerialEigen serial;
-  const double* ax = A.valuePtr();
-  const int ns = static_cast<int>(first_.size()) - 1;
-  std::fill(head_.begin(), head_.end(), -1);
-  int since_tick = kColumnsPerTick - 1;  // the first supernode ticks
-  // Left-looking: supernode s gathers the updates of every earlier supernode d with rows in s's
-  // columns (d waits in s's list head_[s]; pos_[d] is d's first row not yet used), factorises
-  // its diagonal block, and solves its rows below against it.
-  for (int s = 0; s < ns; ++s) {
-    const int f = first_[s], nc = first_[s + 1] - f, nb = Rp_[s + 1] - Rp_[s], nr = nc + nb;
-    // A tick per kColumnsPerTick columns, before the work of the columns they count.
-    for (since_tick += nc; since_tick >= kColumnsPerTick; since_tick -= kColumnsPerTick)
-      if (progress) progress->tick();
-    double* L = Lx_.data() + off_[s];
-    std::fill(L, L + static_cast<Eigen::Index>(nr) * nc, 0.0);
-    const int* rows = Ri_.data() + Rp_[s];
-    for (int r = 0; r < nc; ++r) local_[f + r] = r;
-    for (int b = 0; b < nb; ++b) local_[rows[b]] = nc + b;
-    for (int j = 0; j < nc; ++j)
-      for (int p = Ap_[f + j]; p < Ap_[f + j + 1]; ++p) L[static_cast<Eigen::Index>(j) * nr + local_[Ai_[p]]] += ax[As_[p]];
+  const int nt = std::max(1, threads);
+  if (static_cast<int>(local_.size()) < std::max(nt, 2)) {  // two in the update groups
+    local_.resize(std::max(nt, 2));
+    work_.resize(std::max(nt, 2));
+    extra_.resize(std::max(nt, 2));
+  }
+  for (auto& l : local_) l.resize(n);
+  Run run{A.valuePtr(), progress};
+  // The subtrees as tasks (the calling thread is thread 0, the only one that calls the
+  // progress callback), then the supernodes above them.
+#pragma omp parallel num_threads(nt) if (nt > 1 && tasks_.size() > 1)
+  {
+    const int tid = omp_get_thread_num();
+#pragma omp for schedule(dynamic, 1)
+    for (size_t k = 0; k < tasks_.size(); ++k)
+      for (int s = tasks_[k].first; s <= tasks_[k].second && !run.stop.load(std::memory_order_relaxed); ++s)
+        factor_supernode(s, run, tid, 1);
+  }
+  for (int s : top_) {
+    if (run.stop.load(std::memory_order_relaxed)) break;
+    factor_supernode(s, run, 0, nt);
+  }
+  if (progress) progress->check();  // throws Cancelled after a stop request
+  return !run.failed.load();
+}
 
-    for (int d = head_[s]; d >= 0;) {
-      const int dnext = next_[d];
-      const int ncd = first_[d + 1] - first_[d], nbd = Rp_[d + 1] - Rp_[d];
-      const int* rd = Ri_.data() + Rp_[d];
-      const int p = pos_[d];
-      int q = p;
-      while (q < nbd && rd[q] < f + nc) ++q;
-      const int m1 = nbd - p, m2 = q - p;  // d's rows from s's first column on; those in s's columns
-      const Block Ld(Lx_.data() + off_[d] + ncd + p, m1, ncd, Eigen::OuterStride<>(ncd + nbd));
-      if (work_.size() < static_cast<size_t>(m1) * m2) work_.resize(static_cast<size_t>(m1) * m2);
-      Eigen::Map<Eigen::MatrixXd> W(work_.data(), m1, m2);
-      W.noalias() = Ld * Ld.topRows(m2).transpose();
+// Updates u0 .. u1 of supernode s (their products L_d L_d(s's columns)^T) subtracted from the
+// block at `target` (s's layout; `local`: row -> local row of s). A large product is cut into
+// chunks of kChunkRows rows, shared by `threads`.
+void SparseLDLT::apply_updates(int s, int u0, int u1, double* target, const std::vector<int>& local,
+                               std::vector<double>& work, int threads) const {
+  const int f = first_[s], nr = first_[s + 1] - f + Rp_[s + 1] - Rp_[s];
+  for (int u = u0; u < u1; ++u) {
+    const int d = Ud_[u], p = Ur_[u].first, q = Ur_[u].second;
+    const int ncd = first_[d + 1] - first_[d], nbd = Rp_[d + 1] - Rp_[d];
+    const int* rd = Ri_.data() + Rp_[d];
+    const int m1 = nbd - p, m2 = q - p;  // d's rows from s's first column on; those in s's columns
+    const Block Ld(const_cast<double*>(Lx_.data()) + off_[d] + ncd + p, m1, ncd, Eigen::OuterStride<>(ncd + nbd));
+    if (work.size() < static_cast<size_t>(m1) * m2) work.resize(static_cast<size_t>(m1) * m2);
+    Eigen::Map<Eigen::MatrixXd> W(work.data(), m1, m2);
+    auto rows = [&](int r0, int r1) {  // rows [r0, r1) of the product
+      W.middleRows(r0, r1 - r0).noalias() = Ld.middleRows(r0, r1 - r0) * Ld.topRows(m2).transpose();
       for (int c = 0; c < m2; ++c) {
-        double* col = L + static_cast<Eigen::Index>(rd[p + c] - f) * nr;
-        for (int i = c; i < m1; ++i) col[local_[rd[p + i]]] -= W(i, c);
+        double* col = target + static_cast<Eigen::Index>(rd[p + c] - f) * nr;
+        for (int i = std::max(c, r0); i < r1; ++i) col[local[rd[p + i]]] -= W(i, c);
       }
-      pos_[d] = q;
-      if (q < nbd) {
-        const int t = super_of_[rd[q]];
-        next_[d] = head_[t];
-        head_[t] = d;
-      }
-      d = dnext;
+    };
+    const int chunks = chunk_count(m1, m2, ncd);
+    if (chunks == 1) {
+      rows(0, m1);
+    } else {
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
+      for (int k = 0; k < chunks; ++k) rows(k * kChunkRows, std::min(m1, (k + 1) * kChunkRows));
     }
+  }
+}
 
-    Block T(L, nc, nc, Eigen::OuterStride<>(nr));
-    Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> Tr(T);
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(Tr);  // in place
-    if (llt.info() != Eigen::Success || !(T.diagonal().array() > 0).all()) return false;  // also NaN
-    if (nb > 0) {
-      Block B(L + nc, nb, nc, Eigen::OuterStride<>(nr));
-      T.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(B);  // B L11^-T
-      pos_[s] = 0;
-      const int t = super_of_[rows[0]];
-      next_[s] = head_[t];
-      head_[t] = s;
+// Supernode s: the columns of A, the updates of the supernodes below it (left-looking), the
+// Cholesky factor of its diagonal block and its rows below solved against it. `threads` > 1
+// shares the chunks of its large products and solves; a chunk is kChunkRows rows whatever the
+// thread count.
+bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
+  const int f = first_[s], nc = first_[s + 1] - f, nb = Rp_[s + 1] - Rp_[s], nr = nc + nb;
+  const long long claimed = run.claimed.fetch_add(nc) + nc;
+  if (run.progress) {
+    if (tid == 0) {  // a poll per kColumnsPerTick columns started, before their work
+      for (; run.polled + kColumnsPerTick <= claimed; run.polled += kColumnsPerTick)
+        if (run.progress->poll()) run.stop = true;
+    } else if (run.progress->cancelled()) {
+      run.stop = true;
+    }
+    if (run.stop.load(std::memory_order_relaxed)) return false;
+  }
+  std::vector<int>& local = local_[tid];
+  double* L = Lx_.data() + off_[s];
+  std::fill(L, L + static_cast<Eigen::Index>(nr) * nc, 0.0);
+  const int* rows = Ri_.data() + Rp_[s];
+  for (int r = 0; r < nc; ++r) local[f + r] = r;
+  for (int b = 0; b < nb; ++b) local[rows[b]] = nc + b;
+  for (int j = 0; j < nc; ++j)
+    for (int p = Ap_[f + j]; p < Ap_[f + j + 1]; ++p)
+      L[static_cast<Eigen::Index>(j) * nr + local[Ai_[p]]] += run.ax[As_[p]];
+
+  // Large supernodes take their updates in two fixed groups, the second into a zeroed copy of
+  // the block added at the end, so that two threads can share them; the arithmetic is the same
+  // on one thread.
+  const int u0 = Up_[s], u1 = Up_[s + 1], mid = split_[s];
+  if (mid == u1) {
+    apply_updates(s, u0, u1, L, local, work_[tid], threads);
+  } else {
+    std::vector<double>& extra = extra_[tid];
+    extra.assign(static_cast<size_t>(nr) * nc, 0.0);
+    if (threads > 1) {
+#pragma omp parallel num_threads(2)
+      {
+        const int me = omp_get_thread_num();  // the caller is thread 0 here and outside
+        if (omp_get_num_threads() == 1) {      // a team of one after all: both in turn
+          apply_updates(s, u0, mid, L, local, work_[0], 1);
+          apply_updates(s, mid, u1, extra.data(), local, work_[0], 1);
+        } else if (me < 2) {
+          if (me == 1) {
+            std::vector<int>& mine = local_[1];
+            for (int r = 0; r < nc; ++r) mine[f + r] = r;
+            for (int b = 0; b < nb; ++b) mine[rows[b]] = nc + b;
+          }
+          apply_updates(s, me == 0 ? u0 : mid, me == 0 ? mid : u1, me == 0 ? L : extra.data(), local_[me], work_[me], 1);
+        }
+      }
+    } else {
+      apply_updates(s, u0, mid, L, local, work_[tid], 1);
+      apply_updates(s, mid, u1, extra.data(), local, work_[tid], 1);
+    }
+    for (size_t i = 0; i < extra.size(); ++i) L[i] += extra[i];
+  }
+
+  Block T(L, nc, nc, Eigen::OuterStride<>(nr));
+  Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> Tr(T);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(Tr);  // in place
+  if (llt.info() != Eigen::Success || !(T.diagonal().array() > 0).all()) {  // also NaN
+    run.failed = true;
+    run.stop = true;
+    return false;
+  }
+  if (nb > 0) {  // B L11^-T, row by row: chunks of rows are independent
+    auto solve_rows = [&](int r0, int r1) {
+      Block B(L + nc + r0, r1 - r0, nc, Eigen::OuterStride<>(nr));
+      T.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(B);
+    };
+    const int chunks = chunk_count(nb, nc, nc);
+    if (chunks == 1) {
+      solve_rows(0, nb);
+    } else {
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
+      for (int k = 0; k < chunks; ++k) solve_rows(k * kChunkRows, std::min(nb, (k + 1) * kChunkRows));
     }
   }
   return true;

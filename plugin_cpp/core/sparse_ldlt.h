@@ -9,10 +9,14 @@
 // elimination tree, so that columns of L with the same pattern are adjacent and stored as one
 // dense block (a supernode), updated by dense products of the blocks below it. The scalar
 // up-looking LDL^T it replaces (Davis's Algorithm 849) spent most of its time in indirect
-// scatters: 8.1 s a factorisation of igea's 134k vertices (19.6M nonzeros in L). A progress tick
-// every few columns; the result is that of a direct solve (no iteration tolerance) and is
-// deterministic: serial, in a fixed order, the dense kernels on one thread, whatever the thread
-// count.
+// scatters: 8.1 s a factorisation of igea's 134k vertices (19.6M nonzeros in L). A progress poll
+// every few columns; the result is that of a direct solve (no iteration tolerance).
+//
+// Threads: the subtrees of the elimination tree below a fixed split are factorised as parallel
+// tasks, then the supernodes above it one by one with their large dense products and solves cut
+// into row chunks shared by the threads. The result does not depend on the thread count: every
+// supernode applies its updates in a fixed order (ascending source supernode), each dense kernel
+// runs on one thread, and the chunks are a function of the sizes alone.
 //
 // The pattern is analysed once (ordering, elimination tree, supernodes and their rows);
 // factorize() then takes any matrix with that pattern, reading the values through a fixed slot
@@ -21,6 +25,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <utility>
 #include <vector>
 
 #include "common.h"
@@ -33,10 +38,11 @@ class SparseLDLT {
   /// triangles stored (only the pattern is read).
   void analyze(const Eigen::SparseMatrix<double>& A);
 
-  /// Numeric factorisation A = L L^T of A, which has the analysed pattern. Calls
-  /// progress->tick() every few columns (which throws Cancelled on a stop request). Returns
-  /// false if a pivot is not positive (A not positive definite, or NaN in it).
-  bool factorize(const Eigen::SparseMatrix<double>& A, Progress* progress = nullptr);
+  /// Numeric factorisation A = L L^T of A, which has the analysed pattern, on `threads`
+  /// threads (the same bits for every count). Polls `progress` every few columns and throws
+  /// Cancelled after a stop request. Returns false if a pivot is not positive (A not positive
+  /// definite, or NaN in it).
+  bool factorize(const Eigen::SparseMatrix<double>& A, Progress* progress = nullptr, int threads = 1);
 
   /// X with A X = B, for the last factorised A (B #rows by any number of columns).
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
@@ -57,9 +63,23 @@ class SparseLDLT {
   std::vector<Eigen::Index> off_;
   std::vector<double> Lx_;
   Eigen::Index factor_nonzeros_ = 0;
-  // Work arrays of factorize().
-  std::vector<int> local_, head_, next_, pos_;
-  std::vector<double> work_;
+  // Updates into supernode s: Ud_[Up_[s] .. Up_[s + 1]) the source supernodes d (ascending) and
+  // Ur_ the range [first, end) of d's rows below it that fall in s's columns.
+  std::vector<int> Up_, Ud_, split_;  // split_[s]: the first update of s's second group
+  std::vector<std::pair<int, int>> Ur_;
+  // The schedule: subtrees (supernodes lo .. root, postorder) as tasks, then the rest (top_).
+  std::vector<std::pair<int, int>> tasks_;
+  std::vector<int> top_;
+  // Work arrays of factorize(), one per thread: row -> local row of the current supernode, and
+  // the product of an update.
+  std::vector<std::vector<int>> local_;
+  std::vector<std::vector<double>> work_, extra_;
+
+  struct Run;
+  void schedule(const std::vector<int>& parent);
+  bool factor_supernode(int s, Run& run, int tid, int threads);
+  void apply_updates(int s, int u0, int u1, double* target, const std::vector<int>& local, std::vector<double>& work,
+                     int threads) const;
 };
 
 }  // namespace mf

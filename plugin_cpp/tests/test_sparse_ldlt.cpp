@@ -120,6 +120,23 @@ TEST(SparseLDLT, MatchesTheScalarFactorOnWideSupernodes) {
   }
 }
 
+TEST(SparseLDLT, SameBitsOnEveryThreadCount) {
+  // A 3-D grid has wide separators (chunked products above the task split), a fine 2-D grid
+  // many subtrees (the tasks).
+  for (const Eigen::SparseMatrix<double>& A : {cube_system(20, 3.0, 21), grid_system(80, 1.0, 22)}) {
+    const Eigen::MatrixXd B = random_rhs(A.rows(), 23);
+    SparseLDLT ldlt;
+    ldlt.analyze(A);
+    ASSERT_TRUE(ldlt.factorize(A, nullptr, 1));
+    const Eigen::MatrixXd X1 = ldlt.solve(B);
+    EXPECT_LT((A * X1 - B).norm(), 1e-12 * B.norm() * A.rows());
+    for (int threads : {2, 3, 4}) {
+      ASSERT_TRUE(ldlt.factorize(A, nullptr, threads));
+      EXPECT_TRUE((ldlt.solve(B).array() == X1.array()).all()) << threads << " threads, n = " << A.rows();
+    }
+  }
+}
+
 TEST(SparseLDLT, RefactorisesNewValuesOnTheSamePattern) {
   Eigen::SparseMatrix<double> A = grid_system(12, 1.0, 3);
   const Eigen::MatrixXd B = random_rhs(A.rows(), 4);
@@ -144,6 +161,8 @@ TEST(SparseLDLT, ReportsAMatrixThatIsNotPositiveDefinite) {
   Eigen::SparseMatrix<double> nan = A;
   nan.coeffRef(3, 3) = std::nan("");
   EXPECT_FALSE(ldlt.factorize(nan));
+  EXPECT_FALSE(ldlt.factorize(bad, nullptr, 2));  // a failure inside a task
+  EXPECT_FALSE(ldlt.factorize(nan, nullptr, 2));
   ASSERT_TRUE(ldlt.factorize(A));  // a failed call leaves nothing behind
   const Eigen::MatrixXd B = random_rhs(A.rows(), 7);
   EXPECT_LT((A * ldlt.solve(B) - B).norm(), 1e-12 * B.norm());
@@ -161,6 +180,11 @@ TEST(SparseLDLT, StopsBetweenColumnsWhenCancelled) {
   EXPECT_EQ(calls, 5);  // the fifth tick, long before the 1600th column
   Progress go([&](int, std::string_view) { return true; }, 0.0);
   ASSERT_TRUE(ldlt.factorize(A, &go));  // a cancelled factorisation leaves nothing behind
+  calls = 0;
+  Progress stop2([&](int, std::string_view) { return ++calls < 5; }, 0.0);
+  EXPECT_THROW(ldlt.factorize(A, &stop2, 2), Cancelled);  // the same with two threads
+  EXPECT_EQ(calls, 5);
+  ASSERT_TRUE(ldlt.factorize(A, &go, 2));
   const Eigen::MatrixXd B = random_rhs(A.rows(), 9);
   EXPECT_LT((A * ldlt.solve(B) - B).norm(), 1e-12 * B.norm());
 }
