@@ -230,7 +230,7 @@ L0DenoiseResult l0_denoise(const MatrixXdR& V, const MatrixX3iR& F, const L0Deno
     rhs = P0;
     for (Eigen::Index r = 0; r < m; ++r)
       for (int a = 0; a < 4; ++a) rhs.row(st.vertex(r, a)) += (beta * C(r, a)) * delta.row(r);
-    P = ldlt.solve(rhs);
+    P = ldlt.solve(rhs, nt);
     if (!P.allFinite()) throw Error(std::string(kWho) + ": the position solve produced non-finite values");
 
     res.energy.push_back((P - P0).squaredNorm() + res.lambda * nonzero);

@@ -486,26 +486,29 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
   return true;
 }
 
-Eigen::MatrixXd SparseLDLT::solve(const Eigen::MatrixXd& B) const {
+Eigen::MatrixXd SparseLDLT::solve(const Eigen::MatrixXd& B, int threads) const {
   require(B.rows() == n_, "SparseLDLT: the right-hand side has another number of rows than the matrix");
   const SerialEigen serial;
   const Eigen::Index c = B.cols();
   Eigen::MatrixXd Y(n_, c);
   for (int k = 0; k < n_; ++k) Y.row(k) = B.row(order_[k]);
-  const int ns = static_cast<int>(first_.size()) - 1;
-  Eigen::MatrixXd Z;
-  for (int s = 0; s < ns; ++s) {  // L y = b
-    const int f = first_[s], nc = first_[s + 1] - f, nb = Rp_[s + 1] - Rp_[s], nr = nc + nb;
-    const double* L = Lx_.data() + off_[s];
-    const Block T(const_cast<double*>(L), nc, nc, Eigen::OuterStride<>(nr));
+  // Both sweeps pull, so that the subtrees can run as tasks: supernode s gathers the products of
+  // the supernodes below it (in the fixed order of its update list) into its own rows of y, and
+  // in L^T x = y reads the x of its rows below, its ancestors' (done before it).
+  auto forward = [&](int s, Eigen::MatrixXd& Z) {  // L y = b
+    const int f = first_[s], nc = first_[s + 1] - f, nr = nc + Rp_[s + 1] - Rp_[s];
+    for (int u = Up_[s]; u < Up_[s + 1]; ++u) {
+      const int d = Ud_[u], p = Ur_[u].first, q = Ur_[u].second;
+      const int ncd = first_[d + 1] - first_[d], nrd = ncd + Rp_[d + 1] - Rp_[d];
+      const Block Ld(const_cast<double*>(Lx_.data()) + off_[d] + ncd + p, q - p, ncd, Eigen::OuterStride<>(nrd));
+      Z.noalias() = Ld * Y.middleRows(first_[d], ncd);
+      const int* rd = Ri_.data() + Rp_[d];
+      for (int i = 0; i < q - p; ++i) Y.row(rd[p + i]) -= Z.row(i);
+    }
+    const Block T(const_cast<double*>(Lx_.data()) + off_[s], nc, nc, Eigen::OuterStride<>(nr));
     T.triangularView<Eigen::Lower>().solveInPlace(Y.middleRows(f, nc));
-    if (nb == 0) continue;
-    const Block Lb(const_cast<double*>(L) + nc, nb, nc, Eigen::OuterStride<>(nr));
-    Z.noalias() = Lb * Y.middleRows(f, nc);
-    const int* rows = Ri_.data() + Rp_[s];
-    for (int b = 0; b < nb; ++b) Y.row(rows[b]) -= Z.row(b);
-  }
-  for (int s = ns - 1; s >= 0; --s) {  // L^T x = y
+  };
+  auto backward = [&](int s, Eigen::MatrixXd& Z) {  // L^T x = y
     const int f = first_[s], nc = first_[s + 1] - f, nb = Rp_[s + 1] - Rp_[s], nr = nc + nb;
     const double* L = Lx_.data() + off_[s];
     if (nb > 0) {
@@ -517,6 +520,24 @@ Eigen::MatrixXd SparseLDLT::solve(const Eigen::MatrixXd& B) const {
     }
     const Block T(const_cast<double*>(L), nc, nc, Eigen::OuterStride<>(nr));
     T.triangularView<Eigen::Lower>().transpose().solveInPlace(Y.middleRows(f, nc));
+  };
+  const int nt = std::max(1, threads);
+  Eigen::MatrixXd Z;
+#pragma omp parallel num_threads(nt) if (nt > 1 && tasks_.size() > 1)
+  {
+    Eigen::MatrixXd Zt;
+#pragma omp for schedule(dynamic, 1)
+    for (size_t k = 0; k < tasks_.size(); ++k)
+      for (int s = tasks_[k].first; s <= tasks_[k].second; ++s) forward(s, Zt);
+  }
+  for (int s : top_) forward(s, Z);
+  for (auto it = top_.rbegin(); it != top_.rend(); ++it) backward(*it, Z);
+#pragma omp parallel num_threads(nt) if (nt > 1 && tasks_.size() > 1)
+  {
+    Eigen::MatrixXd Zt;
+#pragma omp for schedule(dynamic, 1)
+    for (size_t k = 0; k < tasks_.size(); ++k)
+      for (int s = tasks_[k].second; s >= tasks_[k].first; --s) backward(s, Zt);
   }
   Eigen::MatrixXd X(n_, c);
   for (int k = 0; k < n_; ++k) X.row(order_[k]) = Y.row(k);

@@ -44,8 +44,9 @@ class SparseLDLT {
   /// definite, or NaN in it).
   bool factorize(const Eigen::SparseMatrix<double>& A, Progress* progress = nullptr, int threads = 1);
 
-  /// X with A X = B, for the last factorised A (B #rows by any number of columns).
-  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+  /// X with A X = B, for the last factorised A (B #rows by any number of columns), on `threads`
+  /// threads (the same bits for every count).
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B, int threads = 1) const;
 
   /// Nonzeros of L below the diagonal (the fill the ordering achieved).
   Eigen::Index factor_nonzeros() const { return factor_nonzeros_; }

@@ -133,6 +133,7 @@ TEST(SparseLDLT, SameBitsOnEveryThreadCount) {
     for (int threads : {2, 3, 4}) {
       ASSERT_TRUE(ldlt.factorize(A, nullptr, threads));
       EXPECT_TRUE((ldlt.solve(B).array() == X1.array()).all()) << threads << " threads, n = " << A.rows();
+      EXPECT_TRUE((ldlt.solve(B, threads).array() == X1.array()).all()) << threads << " threads, n = " << A.rows();
     }
   }
 }
