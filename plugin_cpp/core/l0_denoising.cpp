@@ -64,29 +64,49 @@ struct SystemMatrix {
   std::vector<int> block_slot;    // 16 per stencil: slot of (vertex a, vertex b), a-major
   std::vector<int> diag_slot;     // per vertex
 
+  // The pattern column by column from the stencils at each vertex (what setFromTriplets of all
+  // 16 m entries gives, sorted, without sorting 16 m triplets: a third of the set-up on igea).
   SystemMatrix(const L0Stencils& st, int nv) {
     const Eigen::Index m = st.vertex.rows();
-    std::vector<Eigen::Triplet<double>> t;
-    t.reserve(static_cast<size_t>(16 * m + nv));
-    for (int i = 0; i < nv; ++i) t.emplace_back(i, i, 0.0);
+    std::vector<int> at(nv + 1, 0), of(static_cast<size_t>(4 * m));  // stencil entries r*4+b by vertex
     for (Eigen::Index r = 0; r < m; ++r)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) t.emplace_back(st.vertex(r, a), st.vertex(r, b), 0.0);
-    A.resize(nv, nv);
-    A.setFromTriplets(t.begin(), t.end());  // keeps the explicit zeros: the full pattern
-    A.makeCompressed();
-    auto slot = [&](int i, int j) {
-      const int* inner = A.innerIndexPtr();
-      const int* begin = inner + A.outerIndexPtr()[j];
-      const int* end = inner + A.outerIndexPtr()[j + 1];
-      return static_cast<int>(std::lower_bound(begin, end, i) - inner);
-    };
+      for (int b = 0; b < 4; ++b) ++at[st.vertex(r, b) + 1];
+    for (int v = 0; v < nv; ++v) at[v + 1] += at[v];
+    {
+      std::vector<int> next(at.begin(), at.end() - 1);
+      for (Eigen::Index r = 0; r < m; ++r)
+        for (int b = 0; b < 4; ++b) of[next[st.vertex(r, b)]++] = static_cast<int>(4 * r + b);
+    }
+    std::vector<int> outer(nv + 1, 0), inner, pos(nv, -1), rows;
+    inner.reserve(static_cast<size_t>(8 * m + nv));
     diag_slot.resize(nv);
-    for (int i = 0; i < nv; ++i) diag_slot[i] = slot(i, i);
     block_slot.resize(static_cast<size_t>(16 * m));
-    for (Eigen::Index r = 0; r < m; ++r)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) block_slot[16 * r + 4 * a + b] = slot(st.vertex(r, a), st.vertex(r, b));
+    for (int j = 0; j < nv; ++j) {
+      rows.assign(1, j);
+      pos[j] = 0;
+      for (int k = at[j]; k < at[j + 1]; ++k)
+        for (int a = 0; a < 4; ++a) {
+          const int i = st.vertex(of[k] / 4, a);
+          if (pos[i] < 0) {
+            pos[i] = 0;
+            rows.push_back(i);
+          }
+        }
+      std::sort(rows.begin(), rows.end());
+      for (size_t k = 0; k < rows.size(); ++k) pos[rows[k]] = static_cast<int>(inner.size() + k);
+      diag_slot[j] = pos[j];
+      for (int k = at[j]; k < at[j + 1]; ++k) {  // entry (vertex a, vertex b = j) of stencil r
+        const int r = of[k] / 4, b = of[k] % 4;
+        for (int a = 0; a < 4; ++a) block_slot[16 * static_cast<size_t>(r) + 4 * a + b] = pos[st.vertex(r, a)];
+      }
+      inner.insert(inner.end(), rows.begin(), rows.end());
+      outer[j + 1] = static_cast<int>(inner.size());
+      for (int i : rows) pos[i] = -1;
+    }
+    const std::vector<double> zeros(inner.size(), 0.0);
+    A = Eigen::Map<const Eigen::SparseMatrix<double>>(nv, nv, static_cast<Eigen::Index>(inner.size()), outer.data(),
+                                                      inner.data(), zeros.data());
+    A.makeCompressed();
   }
 
   void fill(const Coefficients& C, double alpha, double beta) {
@@ -202,7 +222,7 @@ L0DenoiseResult l0_denoise(const MatrixXdR& V, const MatrixX3iR& F, const L0Deno
   SystemMatrix sys(st, nv);
   tick();
   SparseLDLT ldlt;  // not Eigen's SimplicialLDLT: a factorisation must be cancellable
-  ldlt.analyze(sys.A);
+  ldlt.analyze(sys.A, progress);
 
   const long long steps = l0_schedule_steps(opt);
   MatrixXdR P = P0;

@@ -14,6 +14,7 @@ namespace {
 constexpr int kColumnsPerTick = 16;  // a column costs at most a few ms (the dense tail of L)
 constexpr int kTasks = 8;            // subtrees of at most 1/kTasks of the work each
 constexpr int kChunkRows = 256;      // rows of a chunk of a large dense product or solve
+constexpr int kPanel = 256;          // columns of a step of a supernode's own factorisation
 constexpr double kChunkFlops = 4e6;  // below: one chunk (a parallel loop would cost more)
 constexpr double kGroupFlops = 1e6;  // a supernode's updates in two groups from this work on
 
@@ -159,7 +160,10 @@ std::vector<int> relaxed_supernodes(const std::vector<int>& parent, const std::v
 }
 }  // namespace
 
-void SparseLDLT::analyze(const Eigen::SparseMatrix<double>& A) {
+void SparseLDLT::analyze(const Eigen::SparseMatrix<double>& A, Progress* progress) {
+  auto tick = [progress] {  // a tenth of a second a part on igea's 134k vertices
+    if (progress) progress->tick();
+  };
   require(A.rows() == A.cols() && A.isCompressed(), "SparseLDLT: the matrix must be square and compressed");
   n_ = static_cast<int>(A.rows());
   nnz_ = A.nonZeros();
@@ -167,6 +171,7 @@ void SparseLDLT::analyze(const Eigen::SparseMatrix<double>& A) {
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
   Eigen::AMDOrdering<int>()(A, perm);  // perm.indices()[k]: the original index placed k-th
   std::vector<int> amd(perm.indices().data(), perm.indices().data() + n);
+  tick();
 
   // Postordering the elimination tree keeps the fill and makes each chain of columns with
   // nested patterns contiguous.
@@ -176,6 +181,7 @@ void SparseLDLT::analyze(const Eigen::SparseMatrix<double>& A) {
   const std::vector<int> post = postorder(parent);
   order_.resize(n);
   for (int k = 0; k < n; ++k) order_[k] = amd[post[k]];
+  tick();
   permuted_upper(A, order_, Cp, Ci, Cs);
   etree_and_counts(n, Cp, Ci, parent, count);
 
@@ -195,6 +201,7 @@ void SparseLDLT::analyze(const Eigen::SparseMatrix<double>& A) {
       }
   }
 
+  tick();
   first_ = relaxed_supernodes(parent, count);
   const int ns = static_cast<int>(first_.size()) - 1;
   super_of_.resize(n);
@@ -223,6 +230,7 @@ void SparseLDLT::analyze(const Eigen::SparseMatrix<double>& A) {
     }
   };
   rows_of_column([&](int t, int) { ++Rp_[t + 1]; });
+  tick();
   for (int s = 0; s < ns; ++s) Rp_[s + 1] += Rp_[s];
   Ri_.resize(Rp_[ns]);
   {
@@ -238,6 +246,7 @@ void SparseLDLT::analyze(const Eigen::SparseMatrix<double>& A) {
   }
   for (int j = 0; j < n; ++j) factor_nonzeros_ += count[j];
   Lx_.assign(off_[ns], 0.0);
+  tick();
 
   // Updates: the rows of d below it fall into its ancestors' columns in ascending runs, one per
   // target; listed by target, sources ascending.
@@ -340,6 +349,12 @@ struct SparseLDLT::Run {
   long long polled = 0;               // columns polled for (the progress's owner thread only)
   std::atomic<bool> stop{false};      // cancelled, or a pivot not positive
   std::atomic<bool> failed{false};    // a pivot not positive
+
+  // True once a stop was requested; from any thread (only the progress's owner calls back).
+  bool check() {
+    if (progress && progress->poll()) stop = true;
+    return stop.load(std::memory_order_relaxed);
+  }
 };
 
 bool SparseLDLT::factorize(const Eigen::SparseMatrix<double>& A, Progress* progress, int threads) {
@@ -375,9 +390,9 @@ bool SparseLDLT::factorize(const Eigen::SparseMatrix<double>& A, Progress* progr
 
 // Updates u0 .. u1 of supernode s (their products L_d L_d(s's columns)^T) subtracted from the
 // block at `target` (s's layout; `local`: row -> local row of s). A large product is cut into
-// chunks of kChunkRows rows, shared by `threads`.
+// chunks of kChunkRows rows, shared by `threads`; a poll after each (and after each update).
 void SparseLDLT::apply_updates(int s, int u0, int u1, double* target, const std::vector<int>& local,
-                               std::vector<double>& work, int threads) const {
+                               std::vector<double>& work, int threads, Run& run) const {
   const int f = first_[s], nr = first_[s + 1] - f + Rp_[s + 1] - Rp_[s];
   for (int u = u0; u < u1; ++u) {
     const int d = Ud_[u], p = Ur_[u].first, q = Ur_[u].second;
@@ -399,8 +414,10 @@ void SparseLDLT::apply_updates(int s, int u0, int u1, double* target, const std:
       rows(0, m1);
     } else {
 #pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
-      for (int k = 0; k < chunks; ++k) rows(k * kChunkRows, std::min(m1, (k + 1) * kChunkRows));
+      for (int k = 0; k < chunks; ++k)
+        if (!run.check()) rows(k * kChunkRows, std::min(m1, (k + 1) * kChunkRows));
     }
+    if (run.check()) return;  // the caller sees run.stop
   }
 }
 
@@ -435,7 +452,7 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
   // on one thread.
   const int u0 = Up_[s], u1 = Up_[s + 1], mid = split_[s];
   if (mid == u1) {
-    apply_updates(s, u0, u1, L, local, work_[tid], threads);
+    apply_updates(s, u0, u1, L, local, work_[tid], threads, run);
   } else {
     std::vector<double>& extra = extra_[tid];
     extra.assign(static_cast<size_t>(nr) * nc, 0.0);
@@ -444,44 +461,66 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
       {
         const int me = omp_get_thread_num();  // the caller is thread 0 here and outside
         if (omp_get_num_threads() == 1) {      // a team of one after all: both in turn
-          apply_updates(s, u0, mid, L, local, work_[0], 1);
-          apply_updates(s, mid, u1, extra.data(), local, work_[0], 1);
+          apply_updates(s, u0, mid, L, local, work_[0], 1, run);
+          apply_updates(s, mid, u1, extra.data(), local, work_[0], 1, run);
         } else if (me < 2) {
           if (me == 1) {
             std::vector<int>& mine = local_[1];
             for (int r = 0; r < nc; ++r) mine[f + r] = r;
             for (int b = 0; b < nb; ++b) mine[rows[b]] = nc + b;
           }
-          apply_updates(s, me == 0 ? u0 : mid, me == 0 ? mid : u1, me == 0 ? L : extra.data(), local_[me], work_[me], 1);
+          apply_updates(s, me == 0 ? u0 : mid, me == 0 ? mid : u1, me == 0 ? L : extra.data(), local_[me], work_[me], 1, run);
         }
       }
     } else {
-      apply_updates(s, u0, mid, L, local, work_[tid], 1);
-      apply_updates(s, mid, u1, extra.data(), local, work_[tid], 1);
+      apply_updates(s, u0, mid, L, local, work_[tid], 1, run);
+      apply_updates(s, mid, u1, extra.data(), local, work_[tid], 1, run);
     }
     for (size_t i = 0; i < extra.size(); ++i) L[i] += extra[i];
   }
+  if (run.stop.load(std::memory_order_relaxed)) return false;
 
-  Block T(L, nc, nc, Eigen::OuterStride<>(nr));
-  Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> Tr(T);
-  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(Tr);  // in place
-  if (llt.info() != Eigen::Success || !(T.diagonal().array() > 0).all()) {  // also NaN
-    run.failed = true;
-    run.stop = true;
-    return false;
-  }
-  if (nb > 0) {  // B L11^-T, row by row: chunks of rows are independent
-    auto solve_rows = [&](int r0, int r1) {
-      Block B(L + nc + r0, r1 - r0, nc, Eigen::OuterStride<>(nr));
-      T.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(B);
+  // The panel (the nr x nc block) by block columns of kPanel: the Cholesky factor of the
+  // diagonal block, the rows below it solved against it, the columns right of it updated; rows
+  // in chunks of kChunkRows shared by the threads, a poll after each step. Up to kPanel columns
+  // this is one step (the factor of the diagonal block, then the solve of the rows below).
+  for (int k0 = 0; k0 < nc; k0 += kPanel) {
+    const int kb = std::min(kPanel, nc - k0), below = nr - k0 - kb, right = nc - k0 - kb;
+    double* Lk = L + static_cast<Eigen::Index>(k0) * nr + k0;
+    Block D(Lk, kb, kb, Eigen::OuterStride<>(nr));
+    Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> Dr(D);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(Dr);  // in place
+    if (llt.info() != Eigen::Success || !(D.diagonal().array() > 0).all()) {  // also NaN
+      run.failed = true;
+      run.stop = true;
+      return false;
+    }
+    if (below == 0) break;
+    Block P(Lk + kb, below, kb, Eigen::OuterStride<>(nr));  // the rows below the diagonal block
+    auto solve_rows = [&](int r0, int r1) {  // P L_kk^-T, row by row
+      Block Pr(Lk + kb + r0, r1 - r0, kb, Eigen::OuterStride<>(nr));
+      D.triangularView<Eigen::Lower>().transpose().solveInPlace<Eigen::OnTheRight>(Pr);
     };
-    const int chunks = chunk_count(nb, nc, nc);
-    if (chunks == 1) {
-      solve_rows(0, nb);
+    auto update_rows = [&](int r0, int r1) {  // the columns right of it, its rows [r0, r1)
+      Block C(Lk + static_cast<Eigen::Index>(kb) * nr + kb + r0, r1 - r0, right, Eigen::OuterStride<>(nr));
+      C.noalias() -= P.middleRows(r0, r1 - r0) * P.topRows(right).transpose();  // above the diagonal: unread
+    };
+    const int solves = chunk_count(below, kb, kb), updates = right > 0 ? chunk_count(below, right, kb) : 0;
+    if (solves == 1) {
+      solve_rows(0, below);
     } else {
 #pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
-      for (int k = 0; k < chunks; ++k) solve_rows(k * kChunkRows, std::min(nb, (k + 1) * kChunkRows));
+      for (int k = 0; k < solves; ++k)
+        if (!run.check()) solve_rows(k * kChunkRows, std::min(below, (k + 1) * kChunkRows));
     }
+    if (updates == 1) {
+      update_rows(0, below);
+    } else if (updates > 1) {
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
+      for (int k = 0; k < updates; ++k)
+        if (!run.check()) update_rows(k * kChunkRows, std::min(below, (k + 1) * kChunkRows));
+    }
+    if (run.check()) return false;
   }
   return true;
 }

@@ -35,8 +35,9 @@ namespace mf {
 class SparseLDLT {
  public:
   /// Ordering and symbolic analysis of A's pattern: A square, compressed, column-major, both
-  /// triangles stored (only the pattern is read).
-  void analyze(const Eigen::SparseMatrix<double>& A);
+  /// triangles stored (only the pattern is read). Calls progress->tick() between its parts
+  /// (which throws Cancelled on a stop request).
+  void analyze(const Eigen::SparseMatrix<double>& A, Progress* progress = nullptr);
 
   /// Numeric factorisation A = L L^T of A, which has the analysed pattern, on `threads`
   /// threads (the same bits for every count). Polls `progress` every few columns and throws
@@ -80,7 +81,7 @@ class SparseLDLT {
   void schedule(const std::vector<int>& parent);
   bool factor_supernode(int s, Run& run, int tid, int threads);
   void apply_updates(int s, int u0, int u1, double* target, const std::vector<int>& local, std::vector<double>& work,
-                     int threads) const;
+                     int threads, Run& run) const;
 };
 
 }  // namespace mf

@@ -64,7 +64,7 @@ Eigen::SparseMatrix<double> cube_system(int n, double w, unsigned seed) {
   return A;
 }
 
-/// M M^T + n I for a random n x n M, stored sparse: one supernode.
+/// M M^T + n I for a random n x n M, stored sparse: one supernode (several panel steps).
 Eigen::SparseMatrix<double> dense_system(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g;
@@ -104,7 +104,7 @@ TEST(SparseLDLT, SolvesLikeEigensSimplicialLDLT) {
 }
 
 TEST(SparseLDLT, MatchesTheScalarFactorOnWideSupernodes) {
-  for (const Eigen::SparseMatrix<double>& A : {cube_system(12, 1.0, 11), dense_system(150, 12), grid_system(45, 10.0, 13)}) {
+  for (const Eigen::SparseMatrix<double>& A : {cube_system(12, 1.0, 11), dense_system(600, 12), grid_system(45, 10.0, 13)}) {
     const Eigen::MatrixXd B = random_rhs(A.rows(), 14);
     SparseLDLT ldlt;
     ldlt.analyze(A);

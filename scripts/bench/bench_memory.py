@@ -27,7 +27,7 @@ CLOUD_SIZES = (54_000, 109_000, 218_000, 435_545)
 SPARSIFY = {"l0": {}, "l1": {"regularization": "l1", "alpha": 0.3}, "octree": None}
 MESHES = ("fandisk", "bunny-gmnf", "rabbit", "iron", "igea", "stanford-dragon")
 DENOISE = ("high_order", "normals_only", "laplacian", "tv", "bilateral", "l0")
-L0_MAX_FACES = 300_000  # l0 factorises 40 times: beyond this the run takes minutes
+L0_MAX_FACES = 300_000  # l0 factorises 40 times: the dragon would take minutes
 
 
 def worker(job: dict) -> dict:
@@ -103,7 +103,7 @@ def main() -> int:
     sizes = {}
     for method in DENOISE if "--clouds-only" not in sys.argv else ():
         for mesh in MESHES:
-            if method == "l0" and mesh in ("igea", "stanford-dragon"):
+            if method == "l0" and sizes.get(mesh, 0) > L0_MAX_FACES:
                 continue
             r = child({"kind": "mesh", "method": method, "mesh": mesh})
             if "failed" in r:
