@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
 
 namespace mf {
 
@@ -343,6 +345,7 @@ void SparseLDLT::schedule(const std::vector<int>& parent) {
 
 // One factorisation's shared state.
 struct SparseLDLT::Run {
+  Run(const double* values, Progress* p) : ax(values), progress(p) {}
   const double* ax;
   Progress* progress;
   std::atomic<long long> claimed{0};  // columns started, for the progress polls
@@ -350,10 +353,25 @@ struct SparseLDLT::Run {
   std::atomic<bool> stop{false};      // cancelled, or a pivot not positive
   std::atomic<bool> failed{false};    // a pivot not positive
 
+  std::mutex mutex;
+  std::exception_ptr error;  // the first exception inside a parallel region (bad_alloc)
+
   // True once a stop was requested; from any thread (only the progress's owner calls back).
   bool check() {
     if (progress && progress->poll()) stop = true;
     return stop.load(std::memory_order_relaxed);
+  }
+  // Runs f inside a parallel region: an exception must not leave it; the first one is kept and
+  // stops the run.
+  template <class F>
+  void guard(F&& f) noexcept {
+    try {
+      f();
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      stop = true;
+    }
   }
 };
 
@@ -369,7 +387,7 @@ bool SparseLDLT::factorize(const Eigen::SparseMatrix<double>& A, Progress* progr
     extra_.resize(std::max(nt, 2));
   }
   for (auto& l : local_) l.resize(n);
-  Run run{A.valuePtr(), progress};
+  Run run(A.valuePtr(), progress);
   // The subtrees as tasks (the calling thread is thread 0, the only one that calls the
   // progress callback), then the supernodes above them.
 #pragma omp parallel num_threads(nt) if (nt > 1 && tasks_.size() > 1)
@@ -378,12 +396,13 @@ bool SparseLDLT::factorize(const Eigen::SparseMatrix<double>& A, Progress* progr
 #pragma omp for schedule(dynamic, 1)
     for (size_t k = 0; k < tasks_.size(); ++k)
       for (int s = tasks_[k].first; s <= tasks_[k].second && !run.stop.load(std::memory_order_relaxed); ++s)
-        factor_supernode(s, run, tid, 1);
+        run.guard([&] { factor_supernode(s, run, tid, 1); });
   }
   for (int s : top_) {
     if (run.stop.load(std::memory_order_relaxed)) break;
     factor_supernode(s, run, 0, nt);
   }
+  if (run.error) std::rethrow_exception(run.error);
   if (progress) progress->check();  // throws Cancelled after a stop request
   return !run.failed.load();
 }
@@ -415,7 +434,9 @@ void SparseLDLT::apply_updates(int s, int u0, int u1, double* target, const std:
     } else {
 #pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
       for (int k = 0; k < chunks; ++k)
-        if (!run.check()) rows(k * kChunkRows, std::min(m1, (k + 1) * kChunkRows));
+        run.guard([&] {
+          if (!run.check()) rows(k * kChunkRows, std::min(m1, (k + 1) * kChunkRows));
+        });
     }
     if (run.check()) return;  // the caller sees run.stop
   }
@@ -458,7 +479,7 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
     extra.assign(static_cast<size_t>(nr) * nc, 0.0);
     if (threads > 1) {
 #pragma omp parallel num_threads(2)
-      {
+      run.guard([&] {
         const int me = omp_get_thread_num();  // the caller is thread 0 here and outside
         if (omp_get_num_threads() == 1) {      // a team of one after all: both in turn
           apply_updates(s, u0, mid, L, local, work_[0], 1, run);
@@ -471,7 +492,7 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
           }
           apply_updates(s, me == 0 ? u0 : mid, me == 0 ? mid : u1, me == 0 ? L : extra.data(), local_[me], work_[me], 1, run);
         }
-      }
+      });
     } else {
       apply_updates(s, u0, mid, L, local, work_[tid], 1, run);
       apply_updates(s, mid, u1, extra.data(), local, work_[tid], 1, run);
@@ -511,14 +532,18 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
     } else {
 #pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
       for (int k = 0; k < solves; ++k)
-        if (!run.check()) solve_rows(k * kChunkRows, std::min(below, (k + 1) * kChunkRows));
+        run.guard([&] {
+          if (!run.check()) solve_rows(k * kChunkRows, std::min(below, (k + 1) * kChunkRows));
+        });
     }
     if (updates == 1) {
       update_rows(0, below);
     } else if (updates > 1) {
 #pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
       for (int k = 0; k < updates; ++k)
-        if (!run.check()) update_rows(k * kChunkRows, std::min(below, (k + 1) * kChunkRows));
+        run.guard([&] {
+          if (!run.check()) update_rows(k * kChunkRows, std::min(below, (k + 1) * kChunkRows));
+        });
     }
     if (run.check()) return false;
   }
@@ -561,23 +586,26 @@ Eigen::MatrixXd SparseLDLT::solve(const Eigen::MatrixXd& B, int threads) const {
     T.triangularView<Eigen::Lower>().transpose().solveInPlace(Y.middleRows(f, nc));
   };
   const int nt = std::max(1, threads);
+  Run run(nullptr, nullptr);  // for its guard
   Eigen::MatrixXd Z;
 #pragma omp parallel num_threads(nt) if (nt > 1 && tasks_.size() > 1)
-  {
+  run.guard([&] {
     Eigen::MatrixXd Zt;
 #pragma omp for schedule(dynamic, 1)
     for (size_t k = 0; k < tasks_.size(); ++k)
       for (int s = tasks_[k].first; s <= tasks_[k].second; ++s) forward(s, Zt);
-  }
+  });
+  if (run.error) std::rethrow_exception(run.error);
   for (int s : top_) forward(s, Z);
   for (auto it = top_.rbegin(); it != top_.rend(); ++it) backward(*it, Z);
 #pragma omp parallel num_threads(nt) if (nt > 1 && tasks_.size() > 1)
-  {
+  run.guard([&] {
     Eigen::MatrixXd Zt;
 #pragma omp for schedule(dynamic, 1)
     for (size_t k = 0; k < tasks_.size(); ++k)
       for (int s = tasks_[k].second; s >= tasks_[k].first; --s) backward(s, Zt);
-  }
+  });
+  if (run.error) std::rethrow_exception(run.error);
   Eigen::MatrixXd X(n_, c);
   for (int k = 0; k < n_; ++k) X.row(order_[k]) = Y.row(k);
   return X;
