@@ -375,6 +375,23 @@ struct SparseLDLT::Run {
   }
 };
 
+namespace {
+// f(r0, r1) over rows [0, m) in `chunks` chunks of kChunkRows (chunk_count), shared by `threads`;
+// one chunk runs on the caller. A poll before each chunk.
+template <class Run, class F>
+void for_chunks(int m, int chunks, int threads, Run& run, F&& f) {
+  if (chunks == 1) {
+    f(0, m);
+    return;
+  }
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
+  for (int k = 0; k < chunks; ++k)
+    run.guard([&] {
+      if (!run.check()) f(k * kChunkRows, std::min(m, (k + 1) * kChunkRows));
+    });
+}
+}  // namespace
+
 bool SparseLDLT::factorize(const Eigen::SparseMatrix<double>& A, Progress* progress, int threads) {
   const int n = n_;
   require(A.rows() == n && A.cols() == n && A.isCompressed() && A.nonZeros() == nnz_,
@@ -428,16 +445,7 @@ void SparseLDLT::apply_updates(int s, int u0, int u1, double* target, const std:
         for (int i = std::max(c, r0); i < r1; ++i) col[local[rd[p + i]]] -= W(i, c);
       }
     };
-    const int chunks = chunk_count(m1, m2, ncd);
-    if (chunks == 1) {
-      rows(0, m1);
-    } else {
-#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
-      for (int k = 0; k < chunks; ++k)
-        run.guard([&] {
-          if (!run.check()) rows(k * kChunkRows, std::min(m1, (k + 1) * kChunkRows));
-        });
-    }
+    for_chunks(m1, chunk_count(m1, m2, ncd), threads, run, rows);
     if (run.check()) return;  // the caller sees run.stop
   }
 }
@@ -526,25 +534,8 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
       Block C(Lk + static_cast<Eigen::Index>(kb) * nr + kb + r0, r1 - r0, right, Eigen::OuterStride<>(nr));
       C.noalias() -= P.middleRows(r0, r1 - r0) * P.topRows(right).transpose();  // above the diagonal: unread
     };
-    const int solves = chunk_count(below, kb, kb), updates = right > 0 ? chunk_count(below, right, kb) : 0;
-    if (solves == 1) {
-      solve_rows(0, below);
-    } else {
-#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
-      for (int k = 0; k < solves; ++k)
-        run.guard([&] {
-          if (!run.check()) solve_rows(k * kChunkRows, std::min(below, (k + 1) * kChunkRows));
-        });
-    }
-    if (updates == 1) {
-      update_rows(0, below);
-    } else if (updates > 1) {
-#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
-      for (int k = 0; k < updates; ++k)
-        run.guard([&] {
-          if (!run.check()) update_rows(k * kChunkRows, std::min(below, (k + 1) * kChunkRows));
-        });
-    }
+    for_chunks(below, chunk_count(below, kb, kb), threads, run, solve_rows);
+    if (right > 0) for_chunks(below, chunk_count(below, right, kb), threads, run, update_rows);
     if (run.check()) return false;
   }
   return true;
