@@ -57,12 +57,16 @@ double mean_dihedral(const MatrixXdR& P, const MatrixX3iR& F, const MeshTopology
 }
 
 /// A = I + alpha R^T R + beta D^T D with a pattern fixed once (all 4 x 4 stencil blocks and the
-/// diagonal), so the ordering and symbolic analysis of the LDLT are done once; values are
-/// refilled each step in a fixed (serial) order.
+/// diagonal), so the ordering and symbolic analysis of the factorisation are done once; values
+/// are refilled each step, every slot summing its terms in a fixed order.
 struct SystemMatrix {
   Eigen::SparseMatrix<double> A;  // column-major, symmetric, both triangles stored
   std::vector<int> block_slot;    // 16 per stencil: slot of (vertex a, vertex b), a-major
   std::vector<int> diag_slot;     // per vertex
+  // The entries 16 r + 4 a + b that add into each slot, ascending (the order of a serial loop
+  // over the stencils), so that fill() can run by slots on threads with that loop's bits.
+  std::vector<int> into_at, into;
+  std::vector<char> is_diag;
 
   // The pattern column by column from the stencils at each vertex (what setFromTriplets of all
   // 16 m entries gives, sorted, without sorting 16 m triplets: a third of the set-up on igea).
@@ -103,21 +107,36 @@ struct SystemMatrix {
       outer[j + 1] = static_cast<int>(inner.size());
       for (int i : rows) pos[i] = -1;
     }
-    const std::vector<double> zeros(inner.size(), 0.0);
+    const size_t nnz = inner.size();
+    into_at.assign(nnz + 1, 0);
+    for (int slot : block_slot) ++into_at[slot + 1];
+    for (size_t k = 0; k < nnz; ++k) into_at[k + 1] += into_at[k];
+    into.resize(block_slot.size());
+    {
+      std::vector<int> next(into_at.begin(), into_at.end() - 1);
+      for (size_t k = 0; k < block_slot.size(); ++k) into[next[block_slot[k]]++] = static_cast<int>(k);
+    }
+    is_diag.assign(nnz, 0);
+    for (int slot : diag_slot) is_diag[slot] = 1;
+    const std::vector<double> zeros(nnz, 0.0);
     A = Eigen::Map<const Eigen::SparseMatrix<double>>(nv, nv, static_cast<Eigen::Index>(inner.size()), outer.data(),
                                                       inner.data(), zeros.data());
     A.makeCompressed();
   }
 
-  void fill(const Coefficients& C, double alpha, double beta) {
+  void fill(const Coefficients& C, double alpha, double beta, int nt) {
     static const double rr[4] = {1, -1, 1, -1};
     double* val = A.valuePtr();
-    std::fill(val, val + A.nonZeros(), 0.0);
-    for (int s : diag_slot) val[s] = 1.0;
-    for (Eigen::Index r = 0; r < C.rows(); ++r)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b)
-          val[block_slot[16 * r + 4 * a + b]] += beta * C(r, a) * C(r, b) + alpha * rr[a] * rr[b];
+    const Eigen::Index nnz = A.nonZeros();
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1 && nnz > 65536)
+    for (Eigen::Index slot = 0; slot < nnz; ++slot) {
+      double v = is_diag[slot] ? 1.0 : 0.0;
+      for (int k = into_at[slot]; k < into_at[slot + 1]; ++k) {
+        const int r = into[k] / 16, a = (into[k] / 4) % 4, b = into[k] % 4;
+        v += beta * C(r, a) * C(r, b) + alpha * rr[a] * rr[b];
+      }
+      val[slot] = v;
+    }
   }
 };
 
@@ -244,7 +263,7 @@ L0DenoiseResult l0_denoise(const MatrixXdR& V, const MatrixX3iR& F, const L0Deno
     int nonzero = 0;
     for (Eigen::Index r = 0; r < m; ++r) nonzero += delta.row(r).isZero(0) ? 0 : 1;
     // p-step: (I + alpha R^T R + beta D^T D) p = p* + beta D^T delta.
-    sys.fill(C, alpha, beta);
+    sys.fill(C, alpha, beta, nt);
     if (!ldlt.factorize(sys.A, progress, nt))
       throw Error(std::string(kWho) + ": the factorisation of the position system failed (non-finite coefficients?)");
     rhs = P0;
