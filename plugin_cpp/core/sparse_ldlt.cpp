@@ -470,8 +470,11 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
   double* L = Lx_.data() + off_[s];
   std::fill(L, L + static_cast<Eigen::Index>(nr) * nc, 0.0);
   const int* rows = Ri_.data() + Rp_[s];
-  for (int r = 0; r < nc; ++r) local[f + r] = r;
-  for (int b = 0; b < nb; ++b) local[rows[b]] = nc + b;
+  auto map_rows = [&](std::vector<int>& map) {  // row -> local row of s
+    for (int r = 0; r < nc; ++r) map[f + r] = r;
+    for (int b = 0; b < nb; ++b) map[rows[b]] = nc + b;
+  };
+  map_rows(local);
   for (int j = 0; j < nc; ++j)
     for (int p = Ap_[f + j]; p < Ap_[f + j + 1]; ++p)
       L[static_cast<Eigen::Index>(j) * nr + local[Ai_[p]]] += run.ax[As_[p]];
@@ -485,25 +488,24 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
   } else {
     std::vector<double>& extra = extra_[tid];
     extra.assign(static_cast<size_t>(nr) * nc, 0.0);
+    auto group = [&](int g, const std::vector<int>& map, std::vector<double>& work) {
+      apply_updates(s, g == 0 ? u0 : mid, g == 0 ? mid : u1, g == 0 ? L : extra.data(), map, work, 1, run);
+    };
     if (threads > 1) {
 #pragma omp parallel num_threads(2)
       run.guard([&] {
         const int me = omp_get_thread_num();  // the caller is thread 0 here and outside
         if (omp_get_num_threads() == 1) {      // a team of one after all: both in turn
-          apply_updates(s, u0, mid, L, local, work_[0], 1, run);
-          apply_updates(s, mid, u1, extra.data(), local, work_[0], 1, run);
+          group(0, local, work_[0]);
+          group(1, local, work_[0]);
         } else if (me < 2) {
-          if (me == 1) {
-            std::vector<int>& mine = local_[1];
-            for (int r = 0; r < nc; ++r) mine[f + r] = r;
-            for (int b = 0; b < nb; ++b) mine[rows[b]] = nc + b;
-          }
-          apply_updates(s, me == 0 ? u0 : mid, me == 0 ? mid : u1, me == 0 ? L : extra.data(), local_[me], work_[me], 1, run);
+          if (me == 1) map_rows(local_[1]);
+          group(me, local_[me], work_[me]);
         }
       });
     } else {
-      apply_updates(s, u0, mid, L, local, work_[tid], 1, run);
-      apply_updates(s, mid, u1, extra.data(), local, work_[tid], 1, run);
+      group(0, local, work_[tid]);
+      group(1, local, work_[tid]);
     }
     for (size_t i = 0; i < extra.size(); ++i) L[i] += extra[i];
   }
