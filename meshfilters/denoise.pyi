@@ -27,6 +27,7 @@ class DenoiseResult:
     alpha_used: Optional[float]
     r_p_used: Optional[float]
     dynamic_weights_used: Optional[float]
+    max_iterations_used: Optional[float]
     unfold_normals_used: Optional[float]
     sigma_r_used: Optional[float]
     normal_iterations_used: Optional[float]
@@ -38,7 +39,7 @@ METHODS: dict[str, str]
 
 def add_noise(V: ArrayLike, F: ArrayLike, *, noise: float = 0.15, seed: int = 0) -> np.ndarray: ...
 
-def denoise(V: ArrayLike, F: ArrayLike, method: Literal['high_order', 'normals_only', 'laplacian', 'tv', 'bilateral', 'l0'] = 'high_order', *, alpha: Optional[float] = None, r_p: Optional[float] = ..., dynamic_weights: Optional[bool] = ..., max_iterations: int = 100, eps: float = 0.0001, cg_iterations: int = 10, vertex_update: Literal['folding_free', 'orthogonality'] = ..., eta: float = 0.1, vertex_iterations: int = ..., unfold_normals: Optional[bool] = None, scheme: Literal['local', 'global'] = 'local', neighborhood: Literal['edge', 'vertex'] = 'vertex', sigma_s: float = 1.0, sigma_r: Optional[float] = None, normal_iterations: Optional[int] = None, lambda_: float = ..., beta_0: float = 0.001, beta_max: float = 1000.0, kappa: float = 1.414214, alpha_0: float = 0.0, regularize: bool = True, update_operator: bool = True, folding_free_update: bool = False, threads: int = 0, progress: Progress = None) -> DenoiseResult: ...
+def denoise(V: ArrayLike, F: ArrayLike, method: Literal['high_order', 'normals_only', 'laplacian', 'tv', 'bilateral', 'l0'] = 'high_order', *, alpha: Optional[float] = None, r_p: Optional[float] = ..., dynamic_weights: Optional[bool] = ..., max_iterations: Optional[int] = ..., eps: float = 0.0001, cg_iterations: int = 10, vertex_update: Literal['folding_free', 'orthogonality'] = ..., eta: float = 0.1, vertex_iterations: int = ..., unfold_normals: Optional[bool] = None, scheme: Literal['local', 'global'] = 'local', neighborhood: Literal['edge', 'vertex'] = 'vertex', sigma_s: float = 1.0, sigma_r: Optional[float] = None, normal_iterations: Optional[int] = None, lambda_: float = ..., beta_0: float = 0.001, beta_max: float = 1000.0, kappa: float = 1.414214, alpha_0: float = 0.0, regularize: bool = True, update_operator: bool = True, folding_free_update: bool = False, threads: int = 0, progress: Progress = None) -> DenoiseResult: ...
 
 def denoising_error(V: ArrayLike, F: ArrayLike, V_ref: ArrayLike, F_ref: ArrayLike) -> dict: ...
 

@@ -34,7 +34,7 @@ def _chosen(text):
 
 def test_every_denoiser_has_automatic_parameters_with_their_old_defaults():
     fixed = {"alpha": 10.0, "r_p": 3.0, "dynamic_weights": True, "sigma_r": 0.35, "normal_iterations": 20,
-             "lambda": 0.0, "unfold_normals": False}
+             "lambda": 0.0, "unfold_normals": False, "max_iterations": 100}
     for method, name in METHODS.items():
         auto = [p for p in _params.spec(name).params if p.automatic]
         assert auto, method
@@ -51,11 +51,13 @@ def test_chosen_from_the_estimate_and_recorded(noisy):
     level = max(est["noise"], est["noise_rms"]) if est["spike_fraction"] > 0.007 else est["noise"]
     assert r.noise_estimate == pytest.approx(level, rel=1e-12)
     chosen = _chosen(r.auto_parameters)
-    assert set(chosen) == {"alpha", "r_p", "dynamic_weights", "unfold_normals"}
+    assert set(chosen) == {"alpha", "r_p", "dynamic_weights", "max_iterations", "unfold_normals"}
     assert float(chosen["alpha"]) == pytest.approx(min(10, max(3, 1.2 / level)), rel=1e-3)
+    assert int(chosen["max_iterations"]) == (300 if level >= 0.2 else 100)
     # The automatic values are those of the rule, so naming them (unrounded) gives the same bits.
     same = mf.denoise(Vn, F, alpha=min(10.0, max(3.0, 1.2 / level)), r_p=float(chosen["r_p"]),
-                      dynamic_weights=chosen["dynamic_weights"] == "1", unfold_normals=chosen["unfold_normals"] == "1")
+                      dynamic_weights=chosen["dynamic_weights"] == "1", unfold_normals=chosen["unfold_normals"] == "1",
+                      max_iterations=int(chosen["max_iterations"]))
     assert r.iterations == same.iterations
     np.testing.assert_array_equal(same.V, r.V)
     # Deterministic, for any thread count.
@@ -67,9 +69,10 @@ def test_explicit_values_win_and_old_defaults_are_reached_by_naming(noisy):
     r = mf.denoise(Vn, F, alpha=7.0)
     assert "alpha" not in _chosen(r.auto_parameters) and "r_p" in _chosen(r.auto_parameters)
     assert r.alpha_used == 7.0 and r.r_p_used == float(_chosen(r.auto_parameters)["r_p"])
-    old = mf.denoise(Vn, F, alpha=10.0, r_p=3.0, dynamic_weights=True, unfold_normals=False)
+    named = {"alpha": 10.0, "r_p": 3.0, "dynamic_weights": True, "max_iterations": 100, "unfold_normals": False}
+    old = mf.denoise(Vn, F, **named)
     assert old.auto_parameters in ("", None)  # every automatic parameter given
-    ref = _params.run(WHO, Vn, F, {"alpha": 10.0, "r_p": 3.0, "dynamic_weights": True, "unfold_normals": False})
+    ref = _params.run(WHO, Vn, F, named)
     np.testing.assert_array_equal(old.V, ref["V"])
     assert not np.array_equal(old.V, mf.denoise(Vn, F).V)  # the automatic choice differs here
     # Named as None means automatic, as when left out.

@@ -36,10 +36,17 @@ std::vector<AutoValue> auto_params(const std::string& filter, const NoiseEstimat
   // is more and more the shape's own (thin parts of a scan: the Stanford dragon, reading 0.028,
   // unfolded 408 targets and came out with 414 faces against their neighbours instead of 397).
   const AutoValue unfold{"unfold_normals", level >= 0.1 ? 1.0 : 0.0};
+  // w-HO's ALM at strong noise: 300 iterations instead of 100 (revision 7). There it never reaches
+  // eps (the change per iteration stays at 5e-3 - 1e-1) and keeps sharpening: 300 were better on
+  // 21 of the 26 benchmark cases reading 0.2 or more (block-noisy 4.51 -> 4.26 degrees, twelve 4.30
+  // -> 3.97, fandisk impulsive 4.32 -> 3.92), worse by at most 0.5 % on the other five. Below 0.2
+  // the ALM converges within 50-100 iterations (docs/benchmarks_alm_iterations.md).
+  const AutoValue iterations{"max_iterations", strong ? 300.0 : 100.0};
   if (filter == "apply_normal_high_order_filtering")
-    return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, {"dynamic_weights", dynamic}};
+    return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, {"dynamic_weights", dynamic}, iterations};
   if (filter == "apply_coord_high_order_normal_denoising")
-    return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, {"dynamic_weights", dynamic}, unfold};
+    return {{"alpha", fidelity(level)}, {"r_p", strong ? 1.0 : 3.0}, {"dynamic_weights", dynamic}, iterations,
+            unfold};
   if (filter == "apply_coord_laplacian_normal_denoising")  // smooths more per unit alpha: 0.9 / level
     return {{"alpha", std::clamp(0.9 / level, 1.0, 10.0)}, unfold};
   if (filter == "apply_coord_tv_normal_denoising")

@@ -34,6 +34,7 @@ TEST(AutoParams, OldDefaultsAtThePapersNoise) {
   EXPECT_EQ(who.at("r_p"), 3.0);
   EXPECT_EQ(who.at("dynamic_weights"), 1.0);
   EXPECT_EQ(who.at("unfold_normals"), 0.0);
+  EXPECT_EQ(who.at("max_iterations"), 100.0);
   const auto lap = as_map(auto_params("apply_coord_laplacian_normal_denoising", e));
   EXPECT_EQ(lap.at("alpha"), 10.0);
   EXPECT_EQ(lap.at("unfold_normals"), 0.0);
@@ -62,6 +63,11 @@ TEST(AutoParams, FidelityFallsWithTheLevel) {
   EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("r_p"), 3.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.2))).at("dynamic_weights"), 0.0);
   EXPECT_EQ(as_map(auto_params(kWho, level(0.2))).at("r_p"), 1.0);
+  // The ALM runs 300 iterations at strong noise, where it does not reach eps (revision 7).
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.19))).at("max_iterations"), 100.0);
+  EXPECT_EQ(as_map(auto_params(kWho, level(0.2))).at("max_iterations"), 300.0);
+  EXPECT_EQ(as_map(auto_params("apply_normal_high_order_filtering", level(0.2))).at("max_iterations"), 300.0);
+  EXPECT_EQ(as_map(auto_params("apply_coord_tv_normal_denoising", level(0.3))).count("max_iterations"), 0u);
 }
 
 TEST(AutoParams, ImpulsesRaiseTheLevelAndDropTheDynamicWeights) {

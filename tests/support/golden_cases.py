@@ -52,7 +52,7 @@ class Case:
 
 
 
-WHO_FIXED = {"alpha": 10.0, "r_p": 3.0, "dynamic_weights": True}
+WHO_FIXED = {"alpha": 10.0, "r_p": 3.0, "dynamic_weights": True, "max_iterations": 100}
 BILATERAL_FIXED = {"sigma_r": 0.35, "normal_iterations": 20}
 CASES = [
     Case("torus_cloud_l0", "torus_cloud.ply", "generate_cut_pursuit_sparsification", {"alpha": 2.0}),
