@@ -64,6 +64,21 @@ def test_chosen_from_the_estimate_and_recorded(noisy):
     np.testing.assert_array_equal(mf.denoise(Vn, F, threads=1).V, mf.denoise(Vn, F, threads=2).V)
 
 
+def test_strong_noise_runs_more_alm_iterations():
+    # Revision 7: from a level of 0.2 the ALM runs 300 iterations (it does not reach eps there);
+    # max_iterations=100 named gives the old result.
+    V, F = samples.stepped_block()
+    Vn, F = samples.gaussian_noise(V, F, 0.6, seed=3), F.astype(np.int32)
+    r = mf.denoise(Vn, F)
+    assert r.noise_estimate >= 0.2 and r.max_iterations_used == 300.0
+    assert "max_iterations=300" in r.auto_parameters.split()
+    assert r.iterations == 300 or r.converged
+    old = mf.denoise(Vn, F, max_iterations=100)
+    assert old.iterations <= 100 and old.max_iterations_used == 100.0
+    assert "max_iterations" not in _chosen(old.auto_parameters)
+    assert not np.array_equal(old.V, r.V)
+
+
 def test_explicit_values_win_and_old_defaults_are_reached_by_naming(noisy):
     Vn, F = noisy
     r = mf.denoise(Vn, F, alpha=7.0)
