@@ -379,7 +379,7 @@ namespace {
 // f(r0, r1) over rows [0, m) in `chunks` chunks of kChunkRows (chunk_count), shared by `threads`;
 // one chunk runs on the caller. A poll before each chunk.
 template <class Run, class F>
-void for_chunks(int m, int chunks, int threads, Run& run, F&& f) {
+void for_row_chunks(int m, int chunks, int threads, Run& run, F&& f) {
   if (chunks == 1) {
     f(0, m);
     return;
@@ -445,7 +445,7 @@ void SparseLDLT::apply_updates(int s, int u0, int u1, double* target, const std:
         for (int i = std::max(c, r0); i < r1; ++i) col[local[rd[p + i]]] -= W(i, c);
       }
     };
-    for_chunks(m1, chunk_count(m1, m2, ncd), threads, run, rows);
+    for_row_chunks(m1, chunk_count(m1, m2, ncd), threads, run, rows);
     if (run.check()) return;  // the caller sees run.stop
   }
 }
@@ -536,8 +536,8 @@ bool SparseLDLT::factor_supernode(int s, Run& run, int tid, int threads) {
       Block C(Lk + static_cast<Eigen::Index>(kb) * nr + kb + r0, r1 - r0, right, Eigen::OuterStride<>(nr));
       C.noalias() -= P.middleRows(r0, r1 - r0) * P.topRows(right).transpose();  // above the diagonal: unread
     };
-    for_chunks(below, chunk_count(below, kb, kb), threads, run, solve_rows);
-    if (right > 0) for_chunks(below, chunk_count(below, right, kb), threads, run, update_rows);
+    for_row_chunks(below, chunk_count(below, kb, kb), threads, run, solve_rows);
+    if (right > 0) for_row_chunks(below, chunk_count(below, right, kb), threads, run, update_rows);
     if (run.check()) return false;
   }
   return true;
