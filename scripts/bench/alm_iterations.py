@@ -14,7 +14,6 @@ import json
 import os
 
 import meshfilters as mf
-from auto_common import synthetic
 from bench_denoise_auto import SYNTH_MESHES, cases, load_case, metrics
 
 
@@ -37,12 +36,7 @@ def main() -> int:
           " | iterations at K = 100 | change at 30 / 100 | K = 30 against 100 |")
     print("|---|---:|" + "---:|" * len(caps) + "---:|---:|---:|")
     for name, c in work:
-        if "noisy" in c:
-            Vn, V, F = load_case(c)
-        else:
-            from auto_common import mesh
-            V, F = mesh(c["clean"])
-            Vn = synthetic(V, F, c["kind"], c["level"], 1)
+        Vn, V, F = load_case(c)  # a pair, or synthetic noise (seed 1) on the clean mesh
         r = cache.setdefault(name, {})
         for k in caps:
             if str(k) not in r:

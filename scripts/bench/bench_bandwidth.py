@@ -22,7 +22,6 @@ import numpy as np
 
 
 def worker(n, repeat, barrier, out):
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
     a, b, c = np.empty(n), np.ones(n), np.full(n, 0.5)
     np.multiply(c, 3.0, out=a)
     np.add(a, b, out=a)  # first touch
@@ -57,9 +56,8 @@ def main() -> int:
     print("| arrays | bytes per array | 1 core GB/s | 2 cores GB/s (sum) | 2 cores / 1 |")
     print("|---|---:|---:|---:|---:|")
     for label, n in (("L2-sized", 1 << 17), ("L3-sized", 1 << 20), ("main memory", 40_000_000)):
-        reps = a.repeat if n < 10_000_000 else max(3, a.repeat // 4)
-        one = measure(n, 1, reps * 20 if n < 10_000_000 else reps)
-        two = measure(n, 2, reps * 20 if n < 10_000_000 else reps)
+        reps = a.repeat * 20 if n < 10_000_000 else max(3, a.repeat // 4)  # cache-sized calls are short
+        one, two = measure(n, 1, reps), measure(n, 2, reps)
         print(f"| {label} | {8 * n:,} | {one:.1f} | {two:.1f} | {two / one:.2f} |", flush=True)
     return 0
 

@@ -102,10 +102,14 @@ def run_peer(kind, Vn, F, params):
     return m.vertex_matrix()
 
 
+def grid_points(grid):
+    """Every point of a grid {name: [values]}, as parameter dicts (the last name varies fastest)."""
+    return [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+
+
 def best_of(fn, grid):
     best = None
-    for values in itertools.product(*grid.values()):
-        p = dict(zip(grid, values))
+    for p in grid_points(grid):
         m = fn(p)
         if best is None or m["mean_angle"] < best["mean_angle"]:
             best = {**m, "params": p}

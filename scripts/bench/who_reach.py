@@ -12,29 +12,23 @@ on/off x eta 0.03/0.1/0.3; the orthogonality update with alpha 3/6/10 x r_p 1/3 
 weights on/off x 5/20/50 steps; then the best three points again with 300 ALM iterations
 instead of 100, and with r_p 0.5. The peers' values (their defaults and the best of their grids)
 are read from docs/benchmarks_denoise_auto.md. Results are cached per case and point, so an
-interrupted run resumes.
+interrupted run resumes; a cache belongs to one build (its "defaults" row follows the rule).
 """
 from __future__ import annotations
 
 import argparse
-import itertools
 import json
 import os
 
 import meshfilters as mf
 from auto_common import CAD
-from bench_denoise_auto import cases, load_case, metrics, recover
+from bench_denoise_auto import cases, grid_points, load_case, metrics, recover
 
 FOLDING_FREE = {"alpha": [2, 3, 4, 6, 10, 20], "r_p": [1, 3], "dynamic_weights": [True, False],
                 "eta": [0.03, 0.1, 0.3]}
 ORTHOGONALITY = {"alpha": [3, 6, 10], "r_p": [1, 3], "dynamic_weights": [True, False],
                  "vertex_update": ["orthogonality"], "vertex_iterations": [5, 20, 50]}
 REFINE = [{"max_iterations": 300}, {"r_p": 0.5}]  # applied to the three best points
-
-
-def points(grid):
-    keys = list(grid)
-    return [dict(zip(keys, vals)) for vals in itertools.product(*(grid[k] for k in keys))]
 
 
 def key(p):
@@ -64,21 +58,21 @@ def main() -> int:
         Vn, V, F = load_case(c)
         cc = cache.setdefault(c["name"], {})
         defaults = run(cc, c, Vn, V, F, {})
-        for p in points(FOLDING_FREE) + points(ORTHOGONALITY):
-            run(cc, c, Vn, V, F, p)
-        best3 = sorted((r for r in cc.values() if r["params"]), key=lambda r: r["mean_angle"])[:3]
-        for r in best3:
-            for extra in REFINE:
-                run(cc, c, Vn, V, F, {**r["params"], **extra})
+        base = [run(cc, c, Vn, V, F, p) for p in grid_points(FOLDING_FREE) + grid_points(ORTHOGONALITY)]
+        # The refinements of the base grid's three best points only, so that a rerun on the cache
+        # runs and counts the same settings.
+        best3 = sorted(base, key=lambda r: r["mean_angle"])[:3]
+        refined = [run(cc, c, Vn, V, F, {**r["params"], **extra}) for r in best3 for extra in REFINE]
         with open(a.cache, "w") as f:
             json.dump(cache, f)
-        best = min((r for r in cc.values() if r["params"]), key=lambda r: r["mean_angle"])
+        settings = {key(r["params"]): r for r in [defaults] + base + refined}
+        best = min((r for r in settings.values() if r["params"]), key=lambda r: r["mean_angle"])
         pe = peers.get(c["name"], {}).get("peers", {})
         taubin = pe["taubin default"]["mean_angle"]
         peer_best = min(pe["taubin best"]["mean_angle"], pe["two-step best"]["mean_angle"])
         factor = 0.6 if c["clean"] in CAD else 1.0
-        rows.append((c["name"], c["clean"] in CAD, defaults["mean_angle"], best, taubin, peer_best, factor, len(cc)))
-        print(f"# {c['name']}: {len(cc)} settings, best {best['mean_angle']:.3f} {best['params']}", flush=True)
+        rows.append((c["name"], c["clean"] in CAD, defaults["mean_angle"], best, taubin, peer_best, factor, len(settings)))
+        print(f"# {c['name']}: {len(settings)} settings, best {best['mean_angle']:.3f} {best['params']}", flush=True)
     print()
     print("| pair | CAD | w-HO defaults | w-HO best of the grid | its setting | settings run | Taubin default "
           "| peers' best | target (x peers' best) | best below Taubin default | best meets the target |")
